@@ -1,0 +1,79 @@
+/* case.h - a case spec as typed values, validated as a whole (cross-key checks).
+ *
+ * spec.c checks each value on its own; case_from_spec() checks that they make a scene:
+ * fluid inside the tank, spacing smaller than the tank, plates on a wall or inside the tank,
+ * probes that name existing structures.  Shared by the preprocessor, the solver and post.
+ */
+#ifndef MF_CASE_H
+#define MF_CASE_H
+
+#include "spec.h"
+
+enum { CASE_WALL = 0, CASE_BAFFLE = 1 };
+enum { STRUCT_REST = 0, STRUCT_STATIC = 1 };
+enum { MOTION_NONE = 0, MOTION_ROLL = 1, MOTION_TABLE = 2 };
+enum { RAMP_NONE = 0, RAMP_TANH = 1 };
+enum { PROBE_PRESSURE = 0, PROBE_WAVE = 1, PROBE_DISPLACEMENT = 2 };
+enum { GRAD_SUM = 0, GRAD_MIN = 1 };
+enum { PRECOND_NONE = 0, PRECOND_JACOBI = 1 };
+
+typedef struct case_fill {
+    char name[SPEC_NAME_MAX];
+    double lo[3], hi[3]; /* m */
+} case_fill;
+
+typedef struct case_structure {
+    char name[SPEC_NAME_MAX];
+    int kind;          /* CASE_WALL or CASE_BAFFLE */
+    int axis;          /* normal axis 0/1/2 (x/y/z) */
+    int uaxis, vaxis;  /* in-plane axes in x, y, z order (vaxis = -1 in 2-D) */
+    double lo[3], hi[3];
+    double thickness, E, poisson, density, a1, a2, element_size;
+    int nedges, edge[4];
+    int layers;
+    double load_pressure; /* Pa */
+    int initial;          /* STRUCT_REST or STRUCT_STATIC */
+} case_structure;
+
+typedef struct case_probe {
+    char name[SPEC_NAME_MAX];
+    int type;
+    double pos[3];
+    double radius;     /* m, resolved (never 0) */
+    int structure;     /* index for displacement probes, -1 otherwise */
+} case_probe;
+
+typedef struct mf_case {
+    char name[SPEC_NAME_MAX];
+    int dim;
+    double tank[3];                 /* m, inner size (z = 0 in 2-D) */
+    int wall_layers, dummy_layers;
+    double wall_height;             /* m, resolved (tank height when closed) */
+    int roof;
+    double l0, rho, nu, g;
+    int nfill;
+    case_fill *fill;
+    int nstruct;
+    case_structure *st;
+    int motion, ramp;
+    double axis_point[3], amplitude /* rad */, period;
+    char motion_file[512];          /* resolved path (relative to the case file's folder) */
+    int nprobe;
+    case_probe *probe;
+    double t_end, dt, cfl, dt_min, dt_max, out_dt, snap_dt, ckpt_seconds;
+    int adaptive, ckpt_steps, ckpt_keep;
+    double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, ppe_tol;
+    int grad, ppe_maxit, precond;
+} mf_case;
+
+/* Build and validate the typed case; problems are added to s->errs (all at once).
+ * Returns MF_EINPUT when s has errors, MF_ENOMEM on allocation failure. */
+mf_status case_from_spec(mf_case *c, spec *s, mf_err *e);
+void case_release(mf_case *c);
+
+/* Parse a case file with overrides, finish and validate it: the one entry point the
+ * programs use.  runtime_only as in spec_apply_set(). */
+mf_status case_load(mf_case *c, spec *s, const char *path, const char *text, int nset,
+                    char *const *sets, int runtime_only, mf_err *e);
+
+#endif

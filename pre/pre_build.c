@@ -1,0 +1,245 @@
+/* pre_build.c - particle lattice, wall shell, baffles and plate meshes.  See pre_build.h. */
+#include "pre_build.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct growbuf {
+    int n, cap;
+    double *x;
+    signed char *type;
+    int *sid;
+} growbuf;
+
+static mf_status push(growbuf *b, const double x[3], int type, int sid, mf_err *e)
+{
+    if (b->n == b->cap) {
+        int cap = b->cap ? 2 * b->cap : 4096;
+        double *nx = realloc(b->x, (size_t)cap * 3 * sizeof *nx);
+        if (nx)
+            b->x = nx;
+        signed char *nt = realloc(b->type, (size_t)cap);
+        if (nt)
+            b->type = nt;
+        int *ns = realloc(b->sid, (size_t)cap * sizeof *ns);
+        if (ns)
+            b->sid = ns;
+        if (!nx || !nt || !ns)
+            return MF_ERR(e, MF_ENOMEM, "out of memory at %d particles", b->n);
+        b->cap = cap;
+    }
+    memcpy(&b->x[3 * b->n], x, 3 * sizeof *x);
+    b->type[b->n] = (signed char)type;
+    b->sid[b->n] = sid;
+    b->n++;
+    return MF_OK;
+}
+
+/* How many cells a cell index lies outside [0, n): 0 inside. */
+static int outside(int i, int n)
+{
+    return i < 0 ? -i : (i >= n ? i - n + 1 : 0);
+}
+
+/* Structure a shell particle at x rides on: on the outer side of a wall structure's plane,
+ * with its in-plane coordinates within the rectangle (edges included). */
+static int wall_structure(const mf_case *c, const double x[3], const double lo[3], const double hi[3])
+{
+    for (int s = 0; s < c->nstruct; s++) {
+        const case_structure *p = &c->st[s];
+        if (p->kind != CASE_WALL)
+            continue;
+        int a = p->axis;
+        int at_lo = fabs(p->lo[a] - lo[a]) < 1e-9;
+        if (at_lo ? x[a] >= lo[a] : x[a] <= hi[a])
+            continue;
+        int in = 1;
+        for (int b = 0; b < c->dim; b++)
+            if (b != a && (x[b] < p->lo[b] - 1e-9 || x[b] > p->hi[b] + 1e-9))
+                in = 0;
+        if (in)
+            return s;
+    }
+    return -1;
+}
+
+/* Baffle occupying a fluid cell centre x, or -1. */
+static int baffle_at(const mf_case *c, const double x[3])
+{
+    for (int s = 0; s < c->nstruct; s++) {
+        const case_structure *p = &c->st[s];
+        if (p->kind != CASE_BAFFLE)
+            continue;
+        int a = p->axis;
+        if (fabs(x[a] - p->lo[a]) > p->layers * c->l0 / 2)
+            continue;
+        int in = 1;
+        for (int b = 0; b < c->dim; b++)
+            if (b != a && (x[b] < p->lo[b] - 1e-9 || x[b] > p->hi[b] + 1e-9))
+                in = 0;
+        if (in)
+            return s;
+    }
+    return -1;
+}
+
+static mf_status build_mesh(const mf_case *c, const mf_model *m, int s, model_structure *p, mf_err *e)
+{
+    const case_structure *cs = &c->st[s];
+    snprintf(p->name, sizeof p->name, "%s", cs->name);
+    p->kind = cs->kind;
+    p->axis = cs->axis;
+    p->uaxis = cs->uaxis;
+    p->vaxis = cs->vaxis;
+    p->normal_sign = cs->kind == CASE_WALL && fabs(cs->lo[cs->axis] - (cs->axis == 2 ? -c->tank[2] / 2 : 0)) < 1e-9 ? -1 : 1;
+    p->lu = cs->hi[cs->uaxis] - cs->lo[cs->uaxis];
+    p->lv = c->dim == 3 ? cs->hi[cs->vaxis] - cs->lo[cs->vaxis] : 0;
+    p->nu = (int)floor(p->lu / cs->element_size + 0.5);
+    p->nv = c->dim == 3 ? (int)floor(p->lv / cs->element_size + 0.5) : 0;
+    memcpy(p->origin, cs->lo, sizeof p->origin);
+    p->thickness = cs->thickness;
+    p->E = cs->E;
+    p->poisson = cs->poisson;
+    p->density = cs->density;
+    p->a1 = cs->a1;
+    p->a2 = cs->a2;
+    p->element_size = cs->element_size;
+    p->load_pressure = cs->load_pressure;
+    p->initial = cs->initial;
+    p->nedges = cs->nedges;
+    memcpy(p->edge, cs->edge, sizeof p->edge);
+    int nvn = c->dim == 3 ? p->nv + 1 : 1;
+    p->nvert = c->dim == 3 ? 4 : 2;
+    p->nnodes = (p->nu + 1) * nvn;
+    p->nelem = c->dim == 3 ? p->nu * p->nv : p->nu;
+    p->node = mf_calloc(e, (size_t)p->nnodes * 3, sizeof *p->node, "plate nodes");
+    p->elem = mf_calloc(e, (size_t)p->nelem * (size_t)p->nvert, sizeof *p->elem, "plate elements");
+    if (!p->node || !p->elem)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    (void)m;
+    /* node (i, j) = j (nu + 1) + i at origin + i du e_u + j dv e_v */
+    for (int j = 0; j < nvn; j++)
+        for (int i = 0; i <= p->nu; i++) {
+            double *x = &p->node[3 * (j * (p->nu + 1) + i)];
+            memcpy(x, p->origin, 3 * sizeof *x);
+            x[p->uaxis] += i * p->lu / p->nu;
+            if (c->dim == 3)
+                x[p->vaxis] += j * p->lv / p->nv;
+        }
+    if (c->dim == 3)
+        for (int j = 0; j < p->nv; j++)
+            for (int i = 0; i < p->nu; i++) {
+                int *q = &p->elem[4 * (j * p->nu + i)], n0 = j * (p->nu + 1) + i;
+                q[0] = n0;
+                q[1] = n0 + 1;
+                q[2] = n0 + p->nu + 2;
+                q[3] = n0 + p->nu + 1;
+            }
+    else
+        for (int i = 0; i < p->nu; i++) {
+            p->elem[2 * i] = i;
+            p->elem[2 * i + 1] = i + 1;
+        }
+    return MF_OK;
+}
+
+mf_status pre_build(const mf_case *c, const char *spec_text, mf_model *m, pre_report *r, mf_err *e)
+{
+    memset(m, 0, sizeof *m);
+    memset(r, 0, sizeof *r);
+    int dim = c->dim, L = c->wall_layers + c->dummy_layers;
+    double l0 = c->l0;
+    m->dim = dim;
+    m->l0 = l0;
+    memcpy(m->tank, c->tank, sizeof m->tank);
+    for (int a = 0; a < dim; a++) {
+        m->ncell[a] = (int)floor(c->tank[a] / l0 + 0.5);
+        m->tank_eff[a] = m->ncell[a] * l0;
+    }
+    m->origin[2] = dim == 3 ? -m->ncell[2] * l0 / 2 : 0;
+    m->roof = c->roof;
+    int ntop = c->roof ? m->ncell[1] + L : (int)floor(c->wall_height / l0 + 0.5);
+    m->wall_height = c->roof ? m->tank_eff[1] : ntop * l0;
+    /* interior bounds of the effective tank */
+    double lo[3] = {0, 0, m->origin[2]}, hi[3] = {m->tank_eff[0], m->tank_eff[1], -m->origin[2]};
+
+    growbuf b = {0};
+    mf_status st = MF_OK;
+    int kmin = dim == 3 ? -L : 0, kmax = dim == 3 ? m->ncell[2] + L : 1;
+    if (c->nfill == 0)
+        kmax = kmin; /* a structure-only scene: no particles at all */
+    for (int k = kmin; k < kmax && !st; k++)
+        for (int j = -L; j < ntop && !st; j++)
+            for (int i = -L; i < m->ncell[0] + L && !st; i++) {
+                double x[3] = {(i + 0.5) * l0, (j + 0.5) * l0, dim == 3 ? m->origin[2] + (k + 0.5) * l0 : 0};
+                int d = outside(i, m->ncell[0]);
+                int dj = outside(j, m->ncell[1]);
+                d = dj > d ? dj : d;
+                if (dim == 3) {
+                    int dk = outside(k, m->ncell[2]);
+                    d = dk > d ? dk : d;
+                }
+                if (d == 0) {
+                    int inside = 0;
+                    for (int f = 0; f < c->nfill && !inside; f++) {
+                        inside = 1;
+                        for (int a = 0; a < dim; a++)
+                            if (x[a] < c->fill[f].lo[a] || x[a] >= c->fill[f].hi[a])
+                                inside = 0;
+                    }
+                    int bs = baffle_at(c, x);
+                    if (bs >= 0)
+                        st = push(&b, x, PT_WALL, bs, e);
+                    else if (inside)
+                        st = push(&b, x, PT_FLUID, -1, e);
+                } else if (d <= L) {
+                    st = push(&b, x, d <= c->wall_layers ? PT_WALL : PT_DUMMY, wall_structure(c, x, lo, hi), e);
+                }
+            }
+    if (st) {
+        free(b.x);
+        free(b.type);
+        free(b.sid);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    m->np = b.n;
+    m->x = b.x;
+    m->type = b.type;
+    m->sid = b.sid;
+    for (int p = 0; p < m->np; p++) {
+        m->nfluid += m->type[p] == PT_FLUID;
+        m->nwall += m->type[p] == PT_WALL;
+        m->ndummy += m->type[p] == PT_DUMMY;
+        if (m->sid[p] >= 0 && m->sid[p] < 16)
+            r->mapped[m->sid[p]]++;
+    }
+    for (int f = 0; f < c->nfill && f < 16; f++)
+        for (int a = 0; a < dim; a++) {
+            /* cells with lo <= centre < hi along a, clipped to the tank */
+            int i0 = (int)ceil((c->fill[f].lo[a] - (a == 2 ? m->origin[2] : 0)) / l0 - 0.5);
+            int i1 = (int)ceil((c->fill[f].hi[a] - (a == 2 ? m->origin[2] : 0)) / l0 - 0.5);
+            if (i0 < 0)
+                i0 = 0;
+            if (i1 > m->ncell[a])
+                i1 = m->ncell[a];
+            r->fill_layers[f][a] = i1 > i0 ? i1 - i0 : 0;
+            r->fill_extent[f][a] = r->fill_layers[f][a] * l0;
+        }
+
+    m->nstruct = c->nstruct;
+    m->st = calloc((size_t)c->nstruct + 1, sizeof *m->st);
+    m->spec_text = malloc(strlen(spec_text) + 1);
+    if (!m->st || !m->spec_text) {
+        model_release(m);
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    }
+    strcpy(m->spec_text, spec_text);
+    m->hash = spec_hash(spec_text);
+    for (int s = 0; s < c->nstruct; s++)
+        if (build_mesh(c, m, s, &m->st[s], e)) {
+            model_release(m);
+            return mf_err_frame(e, __FILE__, __LINE__, __func__);
+        }
+    return MF_OK;
+}

@@ -1,0 +1,69 @@
+# test_cli.sh - the programs' command lines: --help, --version, spec errors through mpsfem-pre
+# (file:line, all at once, exit code 2, no output left behind), --set, and the generated key
+# reference being current.
+. tests/lib.sh
+
+for p in pre solver post; do
+    check "mpsfem-$p --help" sh -c "$BIN/mpsfem-$p --help | grep -q usage"
+    check "mpsfem-$p --version" sh -c "$BIN/mpsfem-$p --version | grep -q 'mpsfem-$p [0-9]'"
+done
+
+cat >"$TMP/bad.spec" <<'X'
+[case]
+name = bad
+dim = 3
+colour = blue
+[tank]
+size = 0.9 0.508 0.12
+[fluid]
+spacing = 0.007
+[fill water]
+min = 0 0 -0.06
+max = 1.2 0.093 0.06
+[structure left]
+kind = wall
+min = 0.3 0 -0.06
+max = 0.3 0.5 0.06
+thickness = -1
+youngs_modulus = 40e6
+density = 1800
+element_size = 0.01
+[time]
+end = 1
+X
+$BIN/mpsfem-pre "$TMP/bad.spec" -o "$TMP/bad.h5" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+[ $rc -eq 2 ] && ok "bad spec exits 2" || ko "bad spec exits 2" "exit $rc"
+[ ! -e "$TMP/bad.h5" ] && ! ls "$TMP"/bad.h5.tmp* >/dev/null 2>&1 && ok "no output left after bad spec" || ko "no output left after bad spec" "file exists"
+grep -q "bad.spec:4: \[case\] unknown key 'colour'" "$TMP/err" && ok "unknown key with file:line" || ko "unknown key with file:line" "$(cat "$TMP/err")"
+grep -q "bad.spec:16: \[structure left\] thickness: expected a real number in \[1e-06, 1\] m, got -1" "$TMP/err" \
+    && ok "out-of-range value says what was expected" || ko "out-of-range value says what was expected" "$(cat "$TMP/err")"
+n=$(grep -c "bad.spec:[0-9]*:" "$TMP/err")
+[ "$n" -eq 2 ] && ok "syntax errors reported together ($n)" || ko "syntax errors reported together" "$n lines: $(cat "$TMP/err")"
+# with the value fixed, the cross-key checks report both scene errors at once
+sed -i -e 's/^colour = blue$//' -e 's/^thickness = -1$/thickness = 0.004/' "$TMP/bad.spec"
+$BIN/mpsfem-pre "$TMP/bad.spec" -o "$TMP/bad.h5" >"$TMP/out" 2>"$TMP/err"; rc=$?
+grep -q "bad.spec:11: \[fill water\]: fluid outside the tank along x" "$TMP/err" && \
+grep -q "bad.spec:15: \[structure left\]: a wall structure must lie on a tank wall" "$TMP/err" && [ $rc -eq 2 ] \
+    && ok "scene errors reported together" || ko "scene errors reported together" "rc $rc: $(cat "$TMP/err")"
+# --set fixes them from the command line, with the same validation
+$BIN/mpsfem-pre "$TMP/bad.spec" -o "$TMP/bad.h5" --set fill.water.max="0.9 0.093 0.06" \
+    --set structure.left.min="0 0 -0.06" --set structure.left.max="0 0.5 0.06" >"$TMP/out" 2>"$TMP/err"
+[ $? -eq 0 ] && [ -s "$TMP/bad.h5" ] && ok "--set repairs a spec" || ko "--set repairs a spec" "$(cat "$TMP/err")"
+$BIN/mpsfem-pre "$TMP/bad.spec" -o "$TMP/x.h5" --set fluid.spacing=oops 2>"$TMP/err"; rc=$?
+grep -q "^mpsfem-pre: --set: \[fluid\] spacing: expected a real number" "$TMP/err" && [ $rc -eq 2 ] \
+    && ok "--set value validated" || ko "--set value validated" "rc $rc $(cat "$TMP/err")"
+$BIN/mpsfem-pre "$TMP/nope.spec" -o "$TMP/x.h5" 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && grep -q "cannot read case file" "$TMP/err" && ok "missing case file is an I/O error (3)" || ko "missing case file" "rc $rc"
+$BIN/mpsfem-pre --bogus 2>/dev/null; rc=$?
+[ $rc -eq 2 ] && ok "bad option exits 2" || ko "bad option exits 2" "rc $rc"
+# the --check view prints the resolved spec, which is itself a valid spec
+$BIN/mpsfem-pre cases/tank3d_e40.spec --check >"$TMP/resolved.spec" && $BIN/mpsfem-pre "$TMP/resolved.spec" --check >/dev/null \
+    && ok "resolved spec is a valid spec" || ko "resolved spec is a valid spec" "failed"
+# every shipped case preprocesses
+for f in cases/*.spec; do
+    $BIN/mpsfem-pre "$f" -o "$TMP/m.h5" >/dev/null 2>"$TMP/err" && ok "case $(basename "$f")" || ko "case $f" "$(cat "$TMP/err")"
+done
+# the generated key reference in cases/README.md is current
+sh scripts/gen_docs.sh --print >"$TMP/readme" && cmp -s "$TMP/readme" cases/README.md \
+    && ok "cases/README.md key reference is current" || ko "cases/README.md key reference is current" "run make docs"
