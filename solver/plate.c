@@ -1,0 +1,669 @@
+/* plate.c - structural solver: assembly, edge conditions, Newmark stepping, statics,
+ * first eigenfrequency and checkpoint state of one elastic wall.  See plate.h, PLATE.md.
+ *
+ * Element choice: the conforming 16-dof Bogner-Fox-Schmit rectangle (w, w_u, w_v, w_uv per
+ * node, bicubic Hermite) rather than the 12-dof non-conforming ACM rectangle.  The walls
+ * are rectangles meshed by rectangles, where BFS is exact in geometry; being conforming
+ * (C1), it converges monotonically (eigenvalues from above, error ~ h^4) where ACM's
+ * convergence depends on passing the patch test; its mass, stiffness and consistent load
+ * are tensor products of 1-D Hermite integrals, so the kernels are short (plate_elem.c).
+ * The price, 4 instead of 3 dofs per node, is immaterial at 600 elements.
+ *
+ * Method: method.md section 2 (Newmark eqs. 13-20 of Chen, Zhang & Wan 2019, with the load
+ * at t + dt).  Keff is constant for a linear plate and factored once (cholmod_analyze +
+ * cholmod_factorize); each step is two sparse products and one cholmod_solve2 with reused
+ * workspace.  Constrained dofs are eliminated: the matrices and the state live on the free
+ * dofs only, and are scattered to the full dof layout of plate.h at the interface.
+ *
+ * CHOLMOD's printing is off (common.print = 0); its status is translated into mf_err.
+ * All elements of the uniform mesh are alike, so the element matrices are computed once.
+ * Assembly is sequential in element order, hence deterministic.
+ */
+#include "plate.h"
+
+#include <cholmod.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "plate_elem.h"
+
+#define EIG_TOL 1e-12  /* relative change of the Rayleigh quotient that ends the iteration */
+#define EIG_MAXIT 10000
+
+struct plate {
+    plate_desc d;
+    int ndpn;                 /* dofs per node: 2 (beam) or 4 (plate) */
+    int nen;                  /* nodes per element: 2 or 4 */
+    int nel;                  /* elements */
+    int nnodes, ndof, nfree;
+    int *fmap;                /* [ndof] index of each dof among the free dofs, -1 if constrained */
+    double Ke[256], Me[256], Pe[64]; /* element stiffness, mass, load matrices (beams: 4x4, 4x2) */
+    double a0, a1, a2, a3, a4, a5, a6, a7; /* Newmark constants, method.md section 2 */
+    double *y, *v, *a;        /* [nfree] displacement, velocity, acceleration */
+    double *F;                /* [ndof] load workspace */
+    cholmod_common c;
+    cholmod_sparse *K, *M;    /* upper triangles (stype 1), free dofs */
+    cholmod_factor *Leff;     /* Keff, made by plate_new */
+    cholmod_factor *LK;       /* K, made on first use by plate_static / plate_first_mode */
+    cholmod_dense *b, *u1, *u2; /* [nfree] right-hand side and products */
+    cholmod_dense *X, *Y, *E; /* cholmod_solve2 solution and workspace */
+    int nfactor;              /* factorizations of Keff */
+};
+
+double plate_rigidity(const plate_desc *d)
+{
+    double t = d->thickness;
+    return d->E * t * t * t / (12.0 * (1.0 - d->poisson * d->poisson));
+}
+
+/* ---- description checks ---- */
+
+static void add_problem(char *buf, size_t cap, size_t *n, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static void add_problem(char *buf, size_t cap, size_t *n, const char *fmt, ...)
+{
+    if (*n + 3 >= cap)
+        return;
+    if (*n > 0) {
+        memcpy(buf + *n, "; ", 3);
+        *n += 2;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(buf + *n, cap - *n, fmt, ap);
+    va_end(ap);
+    if (k > 0)
+        *n = *n + (size_t)k < cap ? *n + (size_t)k : cap - 1;
+}
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+
+static int edge_count(const plate_desc *d) { return d->dim == 3 ? 4 : 2; }
+
+static const char *edge_name(const plate_desc *d, int k)
+{
+    static const char *plate_names[4] = {"u=0", "u=lu", "v=0", "v=lv"};
+    static const char *beam_names[2] = {"u=0 end", "u=lu end"};
+    return d->dim == 3 ? plate_names[k] : beam_names[k];
+}
+
+static const char *edge_kind(plate_edge t)
+{
+    return t == PLATE_CLAMPED ? "clamped" : t == PLATE_PINNED ? "pinned" : "free";
+}
+
+/* Every problem of d (and of dt when given) in one MF_EINPUT message. */
+static mf_status check_desc(const plate_desc *d, const double *dt, mf_err *e)
+{
+    if (!d)
+        return MF_ERR(e, MF_EINPUT, "plate description is NULL");
+    char buf[MF_ERR_MSG - 64] = "";
+    size_t n = 0, cap = sizeof buf;
+    int plate3 = d->dim == 3;
+    if (d->dim != 2 && d->dim != 3)
+        add_problem(buf, cap, &n, "dim = %d (need 2 for a beam or 3 for a plate)", d->dim);
+    if (d->nu < 1)
+        add_problem(buf, cap, &n, "nu = %d elements (need >= 1)", d->nu);
+    if (plate3 && d->nv < 1)
+        add_problem(buf, cap, &n, "nv = %d elements (need >= 1)", d->nv);
+    if ((double)d->nu * (plate3 ? d->nv : 1) * 136.0 > INT_MAX) /* assembly triplets */
+        add_problem(buf, cap, &n, "mesh of %d x %d elements is too large", d->nu,
+                    plate3 ? d->nv : 1);
+    if (!positive(d->lu))
+        add_problem(buf, cap, &n, "lu = %g m (need > 0)", d->lu);
+    if (plate3 && !positive(d->lv))
+        add_problem(buf, cap, &n, "lv = %g m (need > 0)", d->lv);
+    if (!positive(d->thickness))
+        add_problem(buf, cap, &n, "thickness = %g m (need > 0)", d->thickness);
+    if (!positive(d->E))
+        add_problem(buf, cap, &n, "E = %g Pa (need > 0)", d->E);
+    if (!(d->poisson > -1.0 && d->poisson <= 0.5))
+        add_problem(buf, cap, &n, "poisson = %g (need -1 < poisson <= 0.5)", d->poisson);
+    if (!positive(d->density))
+        add_problem(buf, cap, &n, "density = %g kg/m^3 (need > 0)", d->density);
+    if (!(isfinite(d->rayleigh_a1) && d->rayleigh_a1 >= 0.0))
+        add_problem(buf, cap, &n, "rayleigh_a1 = %g 1/s (need >= 0)", d->rayleigh_a1);
+    if (!(isfinite(d->rayleigh_a2) && d->rayleigh_a2 >= 0.0))
+        add_problem(buf, cap, &n, "rayleigh_a2 = %g s (need >= 0)", d->rayleigh_a2);
+    if (d->dim == 2 || plate3)
+        for (int k = 0; k < edge_count(d); k++)
+            if (d->edge[k] != PLATE_CLAMPED && d->edge[k] != PLATE_FREE
+                && d->edge[k] != PLATE_PINNED)
+                add_problem(buf, cap, &n, "edge %s = %d (need clamped 0, free 1 or pinned 2)",
+                            edge_name(d, k), (int)d->edge[k]);
+    if (dt && !positive(*dt))
+        add_problem(buf, cap, &n, "time step dt = %g s (need > 0)", *dt);
+    if (n > 0)
+        return MF_ERR(e, MF_EINPUT, "bad plate description: %s", buf);
+    return MF_OK;
+}
+
+/* K is singular when the edges leave a rigid-body motion w = c0 + c1 u + c2 v. */
+static mf_status check_supported(const plate_desc *d, mf_err *e)
+{
+    int clamped = 0, pinned = 0;
+    for (int k = 0; k < edge_count(d); k++) {
+        clamped += d->edge[k] == PLATE_CLAMPED;
+        pinned += d->edge[k] == PLATE_PINNED;
+    }
+    if (clamped || pinned >= 2)
+        return MF_OK;
+    char buf[256] = "";
+    size_t n = 0;
+    for (int k = 0; k < edge_count(d); k++)
+        add_problem(buf, sizeof buf, &n, "%s %s", edge_name(d, k), edge_kind(d->edge[k]));
+    return MF_ERR(e, MF_EINPUT,
+                  "%s edges (%s) leave a rigid-body motion, so the stiffness K is singular: "
+                  "clamp at least one edge or pin two",
+                  d->dim == 3 ? "plate" : "beam", buf);
+}
+
+/* ---- mesh, dofs, assembly ---- */
+
+/* Nodes of element el (el = ej nu + ei), local node k = a + 2 b as in plate_elem.h. */
+static void elem_nodes(const plate *p, int el, int nodes[4])
+{
+    int nu = p->d.nu, ei = el % nu, ej = el / nu;
+    for (int k = 0; k < p->nen; k++)
+        nodes[k] = (ej + (k >> 1)) * (nu + 1) + ei + (k & 1);
+}
+
+/* Global dofs of element el in local dof order (local dof ndpn k + d). */
+static void elem_dofs(const plate *p, int el, int g[16])
+{
+    int nodes[4];
+    elem_nodes(p, el, nodes);
+    for (int k = 0; k < p->nen; k++)
+        for (int d = 0; d < p->ndpn; d++)
+            g[p->ndpn * k + d] = nodes[k] * p->ndpn + d;
+}
+
+/* Mark the dofs an edge condition fixes: clamped all (w = 0 and w_n = 0 along the edge fix
+ * the tangential derivatives too); pinned w and its derivative along the edge. */
+static void fix_edge(const plate *p, int k, int *fixed)
+{
+    plate_edge t = p->d.edge[k];
+    if (t == PLATE_FREE)
+        return;
+    int nu = p->d.nu, nv = p->ndpn == 4 ? p->d.nv : 0;
+    int count = k < 2 ? nv + 1 : nu + 1;
+    for (int s = 0; s < count; s++) {
+        int node = k == 0 ? s * (nu + 1)
+                 : k == 1 ? s * (nu + 1) + nu
+                 : k == 2 ? s
+                          : nv * (nu + 1) + s;
+        int *f = fixed + node * p->ndpn;
+        if (t == PLATE_CLAMPED) {
+            for (int d = 0; d < p->ndpn; d++)
+                f[d] = 1;
+        } else {
+            f[0] = 1;
+            if (p->ndpn == 4)
+                f[k < 2 ? 2 : 1] = 1; /* w_v along u = const edges, w_u along v = const */
+        }
+    }
+}
+
+static mf_status chol_fail(const plate *p, const char *what, mf_err *e)
+{
+    if (p->c.status == CHOLMOD_OUT_OF_MEMORY)
+        return MF_ERR(e, MF_ENOMEM, "out of memory in CHOLMOD (%s)", what);
+    return MF_ERR(e, MF_ENOMEM, "CHOLMOD failed (%s): status %d", what, p->c.status);
+}
+
+/* A = sum over elements of Ae on the free dofs, upper triangle. */
+static mf_status assemble(plate *p, const double *Ae, cholmod_sparse **A, mf_err *e)
+{
+    int ne = p->nen * p->ndpn;
+    size_t nzmax = (size_t)p->nel * (size_t)(ne * (ne + 1) / 2);
+    cholmod_triplet *T =
+        cholmod_allocate_triplet(p->nfree, p->nfree, nzmax, 1, CHOLMOD_REAL, &p->c);
+    if (!T)
+        return chol_fail(p, "allocating the assembly triplets", e);
+    int *Ti = T->i, *Tj = T->j;
+    double *Tx = T->x;
+    size_t nz = 0;
+    for (int el = 0; el < p->nel; el++) {
+        int g[16];
+        elem_dofs(p, el, g);
+        for (int I = 0; I < ne; I++) {
+            int fi = p->fmap[g[I]];
+            for (int J = 0; J < ne && fi >= 0; J++) {
+                int fj = p->fmap[g[J]];
+                if (fj < fi)
+                    continue; /* includes constrained (-1) */
+                Ti[nz] = fi;
+                Tj[nz] = fj;
+                Tx[nz] = Ae[ne * I + J];
+                nz++;
+            }
+        }
+    }
+    T->nnz = nz;
+    *A = cholmod_triplet_to_sparse(T, nz, &p->c);
+    cholmod_free_triplet(&T, &p->c);
+    return *A ? MF_OK : chol_fail(p, "assembling a sparse matrix", e);
+}
+
+static cholmod_dense *dense(plate *p)
+{
+    return cholmod_zeros(p->nfree, 1, CHOLMOD_REAL, &p->c);
+}
+
+/* Element matrices, dof map, M and K, work vectors; the plate is freshly allocated. */
+static mf_status build_system(plate *p, mf_err *e)
+{
+    const plate_desc *d = &p->d;
+    int plate3 = d->dim == 3;
+    p->ndpn = plate3 ? 4 : 2;
+    p->nen = plate3 ? 4 : 2;
+    p->nel = d->nu * (plate3 ? d->nv : 1);
+    p->nnodes = (d->nu + 1) * (plate3 ? d->nv + 1 : 1);
+    p->ndof = p->nnodes * p->ndpn;
+    double D = plate_rigidity(d), rhot = d->density * d->thickness, hu = d->lu / d->nu;
+    if (plate3)
+        bfs_elem(hu, d->lv / d->nv, D, d->poisson, rhot, p->Ke, p->Me, p->Pe);
+    else
+        beam_elem(hu, D, rhot, p->Ke, p->Me, p->Pe);
+
+    p->fmap = mf_calloc(e, (size_t)p->ndof, sizeof *p->fmap, "plate dof map");
+    p->F = mf_calloc(e, (size_t)p->ndof, sizeof *p->F, "plate load vector");
+    if (!p->fmap || !p->F)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    for (int k = 0; k < edge_count(d); k++)
+        fix_edge(p, k, p->fmap);
+    for (int i = 0; i < p->ndof; i++)
+        p->fmap[i] = p->fmap[i] ? -1 : p->nfree++;
+    if (p->nfree == 0)
+        return MF_ERR(e, MF_EINPUT, "plate of %d x %d elements has no free dof", d->nu,
+                      plate3 ? d->nv : 1);
+
+    p->y = mf_calloc(e, (size_t)p->nfree, sizeof *p->y, "plate displacement");
+    p->v = mf_calloc(e, (size_t)p->nfree, sizeof *p->v, "plate velocity");
+    p->a = mf_calloc(e, (size_t)p->nfree, sizeof *p->a, "plate acceleration");
+    if (!p->y || !p->v || !p->a)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    p->b = dense(p);
+    p->u1 = dense(p);
+    p->u2 = dense(p);
+    if (!p->b || !p->u1 || !p->u2)
+        return chol_fail(p, "allocating work vectors", e);
+    MF_CHECK(e, assemble(p, p->Ke, &p->K, e));
+    MF_CHECK(e, assemble(p, p->Me, &p->M, e));
+    return MF_OK;
+}
+
+/* Validate, allocate, start CHOLMOD and build M, K; *out is NULL on failure. */
+static mf_status build(const plate_desc *d, const double *dt, plate **out, mf_err *e)
+{
+    *out = NULL;
+    MF_CHECK(e, check_desc(d, dt, e));
+    plate *p = mf_calloc(e, 1, sizeof *p, "plate");
+    if (!p)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    cholmod_start(&p->c);
+    p->c.print = 0;
+    p->c.supernodal = CHOLMOD_SIMPLICIAL; /* faster solves at these sizes (PLATE.md) */
+    p->d = *d;
+    if (build_system(p, e) != MF_OK) {
+        plate_free(&p);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    *out = p;
+    return MF_OK;
+}
+
+/* ---- factorization and solves ---- */
+
+static mf_status factor(plate *p, cholmod_sparse *A, cholmod_factor **L, const char *what,
+                        mf_err *e)
+{
+    *L = cholmod_analyze(A, &p->c);
+    if (!*L)
+        return chol_fail(p, what, e);
+    if (!cholmod_factorize(A, *L, &p->c))
+        return chol_fail(p, what, e);
+    if (p->c.status == CHOLMOD_NOT_POSDEF)
+        return MF_ERR(e, MF_ENUM,
+                      "%s is not positive definite (Cholesky stopped at column %d of %d)", what,
+                      (int)(*L)->minor, p->nfree);
+    if (p->c.status != CHOLMOD_OK)
+        return chol_fail(p, what, e);
+    return MF_OK;
+}
+
+/* Factor K once, after checking that the supports make it nonsingular. */
+static mf_status factor_K(plate *p, mf_err *e)
+{
+    if (p->LK)
+        return MF_OK;
+    MF_CHECK(e, check_supported(&p->d, e));
+    MF_CHECK(e, factor(p, p->K, &p->LK, "stiffness matrix K", e));
+    return MF_OK;
+}
+
+/* p->X = A^-1 p->b, L the factor of A. */
+static mf_status solve(plate *p, cholmod_factor *L, mf_err *e)
+{
+    if (!cholmod_solve2(CHOLMOD_A, L, p->b, NULL, &p->X, NULL, &p->Y, &p->E, &p->c))
+        return chol_fail(p, "solve", e);
+    return MF_OK;
+}
+
+/* y += A x for a symmetric CHOLMOD matrix. */
+static mf_status mult_add(plate *p, cholmod_sparse *A, cholmod_dense *x, cholmod_dense *y,
+                          mf_err *e)
+{
+    double one[2] = {1.0, 0.0};
+    if (!cholmod_sdmult(A, 0, one, one, x, y, &p->c))
+        return chol_fail(p, "sparse matrix product", e);
+    return MF_OK;
+}
+
+/* Free-dof entries of a full dof vector. */
+static void gather(const plate *p, const double *full, double *red)
+{
+    for (int i = 0; i < p->ndof; i++)
+        if (p->fmap[i] >= 0)
+            red[p->fmap[i]] = full[i];
+}
+
+/* Value of dof i of a free-dof vector (0 when constrained). */
+static double dof_value(const plate *p, const double *red, int i)
+{
+    return p->fmap[i] >= 0 ? red[p->fmap[i]] : 0.0;
+}
+
+/* ---- public interface ---- */
+
+mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
+{
+    plate *p;
+    *out = NULL;
+    MF_CHECK(e, build(d, &dt, &p, e));
+    const double beta = 0.25, gamma = 0.5;
+    p->a0 = 1.0 / (beta * dt * dt);
+    p->a1 = gamma / (beta * dt);
+    p->a2 = 1.0 / (beta * dt);
+    p->a3 = 1.0 / (2.0 * beta) - 1.0;
+    p->a4 = gamma / beta - 1.0;
+    p->a5 = dt / 2.0 * (gamma / beta - 2.0);
+    p->a6 = dt * (1.0 - gamma);
+    p->a7 = gamma * dt;
+    /* Keff = K + a0 M + a1 (r1 M + r2 K) */
+    double r1 = d->rayleigh_a1, r2 = d->rayleigh_a2;
+    double alpha[2] = {1.0 + p->a1 * r2, 0.0}, betam[2] = {p->a0 + p->a1 * r1, 0.0};
+    cholmod_sparse *Keff = cholmod_add(p->K, p->M, alpha, betam, 1, 1, &p->c);
+    mf_status st = Keff ? factor(p, Keff, &p->Leff, "effective stiffness Keff", e)
+                        : chol_fail(p, "forming Keff", e);
+    cholmod_free_sparse(&Keff, &p->c);
+    if (st != MF_OK) {
+        plate_free(&p);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    p->nfactor = 1;
+    *out = p;
+    return MF_OK;
+}
+
+void plate_free(plate **pp)
+{
+    if (!pp || !*pp)
+        return;
+    plate *p = *pp;
+    cholmod_free_sparse(&p->K, &p->c);
+    cholmod_free_sparse(&p->M, &p->c);
+    cholmod_free_factor(&p->Leff, &p->c);
+    cholmod_free_factor(&p->LK, &p->c);
+    cholmod_dense **dv[] = {&p->b, &p->u1, &p->u2, &p->X, &p->Y, &p->E};
+    for (size_t k = 0; k < sizeof dv / sizeof dv[0]; k++)
+        cholmod_free_dense(dv[k], &p->c);
+    cholmod_finish(&p->c);
+    mf_free(&p->fmap);
+    mf_free(&p->F);
+    mf_free(&p->y);
+    mf_free(&p->v);
+    mf_free(&p->a);
+    mf_free(pp);
+}
+
+int plate_nnodes(const plate *p) { return p->nnodes; }
+int plate_ndof(const plate *p) { return p->ndof; }
+int plate_nfactor(const plate *p) { return p->nfactor; }
+
+void plate_load(const plate *p, const double *fnode, const double *pnode, double *F)
+{
+    memset(F, 0, (size_t)p->ndof * sizeof *F);
+    if (pnode) {
+        int ne = p->nen * p->ndpn;
+        for (int el = 0; el < p->nel; el++) {
+            int nodes[4], g[16];
+            elem_nodes(p, el, nodes);
+            elem_dofs(p, el, g);
+            for (int I = 0; I < ne; I++) {
+                double s = 0.0;
+                for (int k = 0; k < p->nen; k++)
+                    s += p->Pe[p->nen * I + k] * pnode[nodes[k]];
+                F[g[I]] += s;
+            }
+        }
+    }
+    if (fnode)
+        for (int n = 0; n < p->nnodes; n++)
+            F[n * p->ndpn] += fnode[n];
+}
+
+mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err *e)
+{
+    int n = p->nfree;
+    double r1 = p->d.rayleigh_a1, r2 = p->d.rayleigh_a2;
+    double *b = p->b->x, *u1 = p->u1->x, *u2 = p->u2->x;
+    plate_load(p, fnode, pnode, p->F);
+    gather(p, p->F, b);
+    /* Feff = F + M (a0 y + a2 y' + a3 y'') + C c,  c = a1 y + a4 y' + a5 y'',  C = r1 M + r2 K */
+    for (int i = 0; i < n; i++) {
+        double c = p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i];
+        u1[i] = p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i] + r1 * c;
+        u2[i] = r2 * c;
+    }
+    MF_CHECK(e, mult_add(p, p->M, p->u1, p->b, e));
+    MF_CHECK(e, mult_add(p, p->K, p->u2, p->b, e));
+    MF_CHECK(e, solve(p, p->Leff, e));
+    const double *x = p->X->x;
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return MF_ERR(e, MF_ENUM, "plate state not finite after a Newmark step (free dof %d "
+                          "of %d): non-finite load?", i, n);
+    for (int i = 0; i < n; i++) {
+        double an = p->a0 * (x[i] - p->y[i]) - p->a2 * p->v[i] - p->a3 * p->a[i];
+        p->v[i] += p->a6 * p->a[i] + p->a7 * an;
+        p->a[i] = an;
+        p->y[i] = x[i];
+    }
+    return MF_OK;
+}
+
+mf_status plate_static(plate *p, const double *fnode, const double *pnode, mf_err *e)
+{
+    MF_CHECK(e, factor_K(p, e));
+    plate_load(p, fnode, pnode, p->F);
+    gather(p, p->F, p->b->x);
+    MF_CHECK(e, solve(p, p->LK, e));
+    memcpy(p->y, p->X->x, (size_t)p->nfree * sizeof *p->y);
+    memset(p->v, 0, (size_t)p->nfree * sizeof *p->v);
+    memset(p->a, 0, (size_t)p->nfree * sizeof *p->a);
+    return MF_OK;
+}
+
+void plate_deflection(const plate *p, double *w)
+{
+    for (int n = 0; n < p->nnodes; n++)
+        w[n] = dof_value(p, p->y, n * p->ndpn);
+}
+
+void plate_velocity(const plate *p, double *wdot)
+{
+    for (int n = 0; n < p->nnodes; n++)
+        wdot[n] = dof_value(p, p->v, n * p->ndpn);
+}
+
+void plate_moments(const plate *p, double *mu, double *mv, double *muv)
+{
+    const plate_desc *d = &p->d;
+    int plate3 = d->dim == 3, nu = d->nu, nv = plate3 ? d->nv : 0;
+    double D = plate_rigidity(d), pr = d->poisson, hu = d->lu / nu, hv = plate3 ? d->lv / nv : 1.0;
+    double *out[3] = {mu, mv, muv};
+    for (int k = 0; k < 3; k++)
+        if (out[k])
+            memset(out[k], 0, (size_t)p->nnodes * sizeof *out[k]);
+    for (int el = 0; el < p->nel; el++) {
+        int nodes[4], g[16];
+        double ye[16];
+        elem_nodes(p, el, nodes);
+        elem_dofs(p, el, g);
+        for (int I = 0; I < p->nen * p->ndpn; I++)
+            ye[I] = dof_value(p, p->y, g[I]);
+        for (int k = 0; k < p->nen; k++) {
+            double kap[3] = {0.0, 0.0, 0.0}; /* w_uu, w_vv, w_uv at the corner */
+            if (plate3) {
+                bfs_curvature(hu, hv, k & 1, k >> 1, ye, kap);
+            } else {
+                double N[4], dN[4], d2N[4];
+                herm_eval(hu, k, N, dN, d2N);
+                for (int i = 0; i < 4; i++)
+                    kap[0] += d2N[i] * ye[i];
+            }
+            /* weight 1 / (elements sharing the node) */
+            int i = nodes[k] % (nu + 1), j = nodes[k] / (nu + 1);
+            double wgt = (i == 0 || i == nu ? 1.0 : 0.5) * (j == 0 || j == nv ? 1.0 : 0.5);
+            double m[3] = {-D * (kap[0] + pr * kap[1]), -D * (kap[1] + pr * kap[0]),
+                           -D * (1.0 - pr) * kap[2]};
+            for (int c = 0; c < 3; c++)
+                if (out[c])
+                    out[c][nodes[k]] += wgt * m[c];
+        }
+    }
+}
+
+/* x'A x for a symmetric matrix stored as its upper triangle. */
+static double quad_form(const cholmod_sparse *A, const double *x)
+{
+    const int *Ap = A->p, *Ai = A->i;
+    const double *Ax = A->x;
+    double s = 0.0;
+    for (size_t j = 0; j < A->ncol; j++)
+        for (int k = Ap[j]; k < Ap[j + 1]; k++)
+            s += (Ai[k] == (int)j ? 1.0 : 2.0) * Ax[k] * x[Ai[k]] * x[j];
+    return s;
+}
+
+void plate_energy(const plate *p, double *ekin, double *estrain)
+{
+    *ekin = 0.5 * quad_form(p->M, p->v);
+    *estrain = 0.5 * quad_form(p->K, p->y);
+}
+
+/* Deterministic start vector with a component along every mode: 1 + a hash in [0, 0.5). */
+static double start_value(int i)
+{
+    unsigned h = (unsigned)i * 2654435761u;
+    return 1.0 + 0.5 * (double)((h >> 8) & 0xffffu) / 65536.0;
+}
+
+/* Inverse iteration x <- K^-1 M x / norm_M, lambda = Rayleigh quotient (y'K y)/(y'M y). */
+static mf_status first_mode(plate *p, double *omega, double *phi, mf_err *e)
+{
+    MF_CHECK(e, factor_K(p, e));
+    int n = p->nfree;
+    double *z = p->b->x, *mx = p->u2->x, *x = p->u1->x;
+    for (int i = 0; i < n; i++)
+        x[i] = start_value(i);
+    memset(z, 0, (size_t)n * sizeof *z);
+    MF_CHECK(e, mult_add(p, p->M, p->u1, p->b, e)); /* z = M x */
+    double lam = 0.0, change = INFINITY;
+    int it;
+    for (it = 0; it < EIG_MAXIT && change > EIG_TOL; it++) {
+        MF_CHECK(e, solve(p, p->LK, e)); /* X = K^-1 z */
+        const double *y = p->X->x;
+        memset(mx, 0, (size_t)n * sizeof *mx);
+        MF_CHECK(e, mult_add(p, p->M, p->X, p->u2, e)); /* mx = M y */
+        double yKy = 0.0, yMy = 0.0;
+        for (int i = 0; i < n; i++) {
+            yKy += y[i] * z[i];
+            yMy += y[i] * mx[i];
+        }
+        double lnew = yKy / yMy, s = 1.0 / sqrt(yMy);
+        change = fabs(lnew - lam) / lnew;
+        lam = lnew;
+        for (int i = 0; i < n; i++) {
+            x[i] = s * y[i];
+            z[i] = s * mx[i];
+        }
+    }
+    if (change > EIG_TOL)
+        return MF_ERR(e, MF_ENUM, "inverse iteration for the first plate frequency did not "
+                      "converge in %d iterations (relative change %.3g)", it, change);
+    *omega = sqrt(lam);
+    if (phi) {
+        for (int i = 0; i < p->ndof; i++)
+            phi[i] = dof_value(p, x, i);
+        double wmax = 0.0;
+        for (int nd = 0; nd < p->nnodes; nd++)
+            if (fabs(phi[nd * p->ndpn]) > fabs(wmax))
+                wmax = phi[nd * p->ndpn];
+        if (wmax < 0.0)
+            for (int i = 0; i < p->ndof; i++)
+                phi[i] = -phi[i];
+    }
+    return MF_OK;
+}
+
+mf_status plate_first_mode(const plate_desc *d, double *omega, double *phi, mf_err *e)
+{
+    plate *p;
+    MF_CHECK(e, build(d, NULL, &p, e));
+    mf_status st = first_mode(p, omega, phi, e);
+    plate_free(&p);
+    return st == MF_OK ? MF_OK : mf_err_frame(e, __FILE__, __LINE__, __func__);
+}
+
+mf_status plate_first_frequency(const plate_desc *d, double *omega, mf_err *e)
+{
+    MF_CHECK(e, plate_first_mode(d, omega, NULL, e));
+    return MF_OK;
+}
+
+size_t plate_state_len(const plate *p) { return 3 * (size_t)p->ndof; }
+
+void plate_get_state(const plate *p, double *y, double *v, double *a)
+{
+    for (int i = 0; i < p->ndof; i++) {
+        y[i] = dof_value(p, p->y, i);
+        v[i] = dof_value(p, p->v, i);
+        a[i] = dof_value(p, p->a, i);
+    }
+}
+
+mf_status plate_set_state(plate *p, const double *y, const double *v, const double *a,
+                          mf_err *e)
+{
+    const double *in[3] = {y, v, a};
+    static const char *name[3] = {"displacement", "velocity", "acceleration"};
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < p->ndof; i++) {
+            if (!isfinite(in[k][i]))
+                return MF_ERR(e, MF_EINPUT, "plate state: %s of dof %d (node %d) is not finite",
+                              name[k], i, i / p->ndpn);
+            if (p->fmap[i] < 0 && in[k][i] != 0.0)
+                return MF_ERR(e, MF_EINPUT, "plate state: %s of constrained dof %d (node %d) "
+                              "is %g, not 0", name[k], i, i / p->ndpn, in[k][i]);
+        }
+    gather(p, y, p->y);
+    gather(p, v, p->v);
+    gather(p, a, p->a);
+    return MF_OK;
+}
