@@ -1,15 +1,235 @@
-/* post_main.c - mpsfem-post (placeholder until snapshots exist, issue 3). */
+/* post_main.c - mpsfem-post: a run directory (runio.h) -> ParaView files, probe CSVs and
+ * summaries; the last stage of every pipeline.  One table of subcommands (CMDS below): each
+ * entry parses its own options and calls the post_* library, which never prints.
+ * Exit codes: 0 ok, 2 bad input or usage, 3 I/O failure, 5 out of memory / internal. */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
+#include "post_info.h"
+#include "post_io.h"
+#include "post_probes.h"
+#include "post_vtk.h"
+#include "runio.h"
+
+static const char *PROG = "mpsfem-post";
+
+typedef struct post_cmd {
+    const char *name;
+    const char *synopsis;           /* arguments after the name */
+    const char *summary;            /* one line for the command list */
+    const char *help;               /* the rest of `mpsfem-post NAME --help` */
+    int (*run)(int argc, char **argv); /* argv[0] is the command name; returns the exit code */
+} post_cmd;
+
+static int cmd_vtk(int argc, char **argv);
+static int cmd_probes(int argc, char **argv);
+static int cmd_info(int argc, char **argv);
+
+static const post_cmd CMDS[] = {
+    {"vtk", "RUNDIR [-o OUTDIR] [--fluid-only]", "ParaView files of every snapshot (default OUTDIR: RUNDIR/vtk)",
+     "Writes particles_NNNNNN.vtp (points with pressure, velocity, type, surface, id),\n"
+     "structure_<label>_NNNNNN.vtu (plate or beam mesh with deflection) and the collections\n"
+     "particles.pvd and structure_<label>.pvd: open a .pvd in ParaView to play the run.\n"
+     "  -o, --output OUTDIR   output folder (created if missing)\n"
+     "      --fluid-only      leave out wall and dummy particles (smaller files)\n",
+     cmd_vtk},
+    {"probes", "RUNDIR [-o FILE.csv]", "probe history as CSV (default FILE: RUNDIR/probes.csv)",
+     "Writes one column per probe (header name_unit, e.g. time_s,P_Pa,W_m,A_m), one row per sample.\n"
+     "  -o, --output FILE     output file\n",
+     cmd_probes},
+    {"info", "SNAPSHOT.h5...", "summary of snapshots: time, particle counts, value ranges",
+     "Prints, for each snapshot file: time and step, particles by type, the ranges of pressure,\n"
+     "speed and type, and each structure's mesh and deflection range.\n",
+     cmd_info},
+};
+#define NCMDS ((int)(sizeof CMDS / sizeof CMDS[0]))
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: %s COMMAND [options] ARGS\n       %s COMMAND --help\n\ncommands:\n", PROG, PROG);
+    for (int i = 0; i < NCMDS; i++) {
+        char line[128];
+        snprintf(line, sizeof line, "%s %s", CMDS[i].name, CMDS[i].synopsis);
+        fprintf(f, "  %-40s %s\n", line, CMDS[i].summary);
+    }
+    fprintf(f, "\nReads the run folder written by mpsfem-solver (snap/snap_NNNNNN.h5, probes.h5).\n"
+               "Exit codes: 0 ok, 2 bad input or usage, 3 I/O failure, 5 out of memory.\n");
+}
+
+static void cmd_usage(const post_cmd *c, FILE *f)
+{
+    fprintf(f, "usage: %s %s %s\n%s\n%s", PROG, c->name, c->synopsis, c->summary, c->help);
+}
+
+static const post_cmd *find_cmd(const char *name)
+{
+    for (int i = 0; i < NCMDS; i++)
+        if (!strcmp(CMDS[i].name, name))
+            return &CMDS[i];
+    return NULL;
+}
+
+static int usage_error(const post_cmd *c, const char *what)
+{
+    fprintf(stderr, "%s: error: %s: %s\n", PROG, c->name, what);
+    fprintf(stderr, "usage: %s %s %s  (see %s %s --help)\n", PROG, c->name, c->synopsis, PROG, c->name);
+    return MF_EINPUT;
+}
+
+static int fail(const mf_err *e)
+{
+    mf_err_print(e, PROG);
+    return mf_err_exit_code(e);
+}
+
+/* Common option parsing: -o/--output (when out != NULL), --fluid-only (when fluid != NULL),
+ * --help.  Returns -1 to go on, else the exit code. */
+static int parse(const post_cmd *c, int argc, char **argv, const char **out, int *fluid)
+{
+    static const struct option opts[] = {
+        {"output", required_argument, 0, 'o'}, {"fluid-only", no_argument, 0, 'f'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    int ch;
+    char msg[160];
+    optind = 0; /* glibc: full re-initialisation for the subcommand's argv */
+    opterr = 0; /* our own messages: getopt would name the command, not the program */
+    while ((ch = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
+        if (ch == 'h') {
+            cmd_usage(c, stdout);
+            return 0;
+        } else if (ch == 'o' && out) {
+            *out = optarg;
+        } else if (ch == 'f' && fluid) {
+            *fluid = 1;
+        } else {
+            snprintf(msg, sizeof msg, ch == ':' ? "option %s needs a value" : "unknown option %s", argv[optind - 1]);
+            return usage_error(c, msg);
+        }
+    }
+    return -1;
+}
+
+static int cmd_vtk(int argc, char **argv)
+{
+    const post_cmd *c = find_cmd("vtk");
+    const char *out = NULL;
+    int fluid = 0, rc = parse(c, argc, argv, &out, &fluid);
+    if (rc >= 0)
+        return rc;
+    if (optind != argc - 1)
+        return usage_error(c, "expected one run folder");
+    mf_err e;
+    mf_err_clear(&e);
+    post_vtk_report r;
+    if (post_vtk_run(argv[optind], out, fluid, &r, &e))
+        return fail(&e);
+    printf("wrote %d snapshot%s (%lld particles%s) and %d structure file%s to %s (%.3g MB); open %s/particles.pvd\n",
+           r.nsnap, r.nsnap == 1 ? "" : "s", r.npoints, fluid ? ", fluid only" : "", r.nstructfiles,
+           r.nstructfiles == 1 ? "" : "s", r.outdir, (double)r.bytes / 1e6, r.outdir);
+    return 0;
+}
+
+static int cmd_probes(int argc, char **argv)
+{
+    const post_cmd *c = find_cmd("probes");
+    const char *out = NULL;
+    int rc = parse(c, argc, argv, &out, NULL);
+    if (rc >= 0)
+        return rc;
+    if (optind != argc - 1)
+        return usage_error(c, "expected one run folder");
+    mf_err e;
+    mf_err_clear(&e);
+    int nrows, nprobe;
+    char path[POST_PATH_MAX];
+    if (post_probes_run(argv[optind], out, &nrows, &nprobe, path, &e))
+        return fail(&e);
+    printf("wrote %s: %d probe%s, %d sample%s\n", path, nprobe, nprobe == 1 ? "" : "s", nrows, nrows == 1 ? "" : "s");
+    return 0;
+}
+
+/* "+ 0.0" everywhere below turns -0 into 0 */
+static void print_range(const char *what, post_range r, const char *unit)
+{
+    if (r.min > r.max)
+        printf("%-11s none\n", what);
+    else
+        printf("%-11s %.9g .. %.9g%s%s\n", what, r.min + 0.0, r.max + 0.0, unit[0] ? " " : "", unit);
+}
+
+static void print_info(const char *path, const runio_snapdata *d)
+{
+    post_snap_stats s;
+    post_snap_stats_of(d, &s);
+    printf("snapshot    %s\n", path);
+    printf("time        %.9g s, step %d, %d-D\n", d->time, d->step, d->dim);
+    printf("particles   %d: %d fluid, %d wall, %d dummy, %d escaped", d->np, s.count[0], s.count[1], s.count[2], s.count[3]);
+    if (s.nother)
+        printf(", %d of unknown type", s.nother);
+    printf("; %d on the free surface\n", s.nsurface);
+    if (s.nonfinite)
+        printf("non-finite  %d particles with NaN or Inf (left out of the ranges)\n", s.nonfinite);
+    print_range("pressure", s.pressure, "Pa");
+    print_range("speed", s.speed, "m/s");
+    print_range("type", s.type, "");
+    for (int k = 0; k < d->nstruct; k++) {
+        const runio_structdata *t = &d->st[k];
+        post_range r = post_range_of(t->deflection, (size_t)t->nnodes, 1);
+        printf("structure   %s: %d nodes, %d %s, deflection %.9g .. %.9g m\n", t->name, t->nnodes, t->nelem,
+               t->nvert == 4 ? "quads" : "segments", r.min + 0.0, r.max + 0.0);
+    }
+}
+
+static int cmd_info(int argc, char **argv)
+{
+    const post_cmd *c = find_cmd("info");
+    int rc = parse(c, argc, argv, NULL, NULL);
+    if (rc >= 0)
+        return rc;
+    if (optind >= argc)
+        return usage_error(c, "expected at least one snapshot file");
+    for (int i = optind; i < argc; i++) {
+        mf_err e;
+        mf_err_clear(&e);
+        runio_snapdata d;
+        if (runio_read_snapshot(argv[i], &d, &e))
+            return fail(&e);
+        print_info(argv[i], &d);
+        runio_snapdata_release(&d);
+    }
+    return 0;
+}
 
 int main(int argc, char **argv)
 {
-    if (argc > 1 && !strcmp(argv[1], "--version")) {
-        printf("mpsfem-post %s\n", MPSFEM_VERSION);
-        return 0;
+    static const struct option opts[] = {{"help", no_argument, 0, 'h'}, {"version", no_argument, 0, 'V'}, {0, 0, 0, 0}};
+    int ch;
+    opterr = 0;
+    /* "+": stop at the command name; what follows belongs to the command */
+    while ((ch = getopt_long(argc, argv, "+hV", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'h': usage(stdout); return 0;
+        case 'V': printf("%s %s\n", PROG, MPSFEM_VERSION); return 0;
+        default:
+            fprintf(stderr, "%s: error: unknown option %s (see %s --help)\n", PROG, argv[optind - 1], PROG);
+            return 2;
+        }
     }
-    printf("usage: mpsfem-post {vtk|probes} RUNDIR\n");
-    return argc > 1 && !strcmp(argv[1], "--help") ? 0 : 2;
+    if (optind >= argc) {
+        fprintf(stderr, "%s: error: expected a command\n", PROG);
+        usage(stderr);
+        return 2;
+    }
+    const post_cmd *c = find_cmd(argv[optind]);
+    if (!c) {
+        fprintf(stderr, "%s: error: unknown command '%s' (commands:", PROG, argv[optind]);
+        for (int i = 0; i < NCMDS; i++)
+            fprintf(stderr, " %s", CMDS[i].name);
+        fprintf(stderr, ")\n");
+        return 2;
+    }
+    return c->run(argc - optind, argv + optind);
 }

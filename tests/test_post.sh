@@ -1,0 +1,144 @@
+# test_post.sh - mpsfem-post end to end on synthetic run folders (3-D with two plates, 2-D with
+# a beam) written by `unit_runio --make-run`, i.e. by the solver's own snapshot and probe
+# writers: the ParaView files read back by VTK (tests/vtk_check.py) against the ranges that
+# `mpsfem-post info` prints and against the generator's rule (pressure of particle ID i in
+# snapshot s = 1000 s + i Pa, which catches any reordering), --fluid-only, the probe CSV,
+# byte-identical reruns, and the error paths (exit codes, one-line messages, nothing left).
+. tests/lib.sh
+PY=/usr/bin/python3 # Debian's python with python3-vtk9 (a pyenv python3 on PATH may lack it)
+U=build/tests/unit_runio
+POST=$BIN/mpsfem-post
+if [ ! -x "$U" ] || [ ! -x "$POST" ]; then
+    ko "test_post prerequisites" "$U or $POST missing (run make and make unit)"
+    exit 1
+fi
+CHECKS=$TMP/checks # one vtk_check.py check per line, run at the end with VTK loaded once
+: >"$CHECKS"
+
+# summary of a snapshot as shell variables (from `mpsfem-post info`)
+snapinfo() { # snapshot
+    "$POST" info "$1" >"$TMP/info" 2>"$TMP/err" || return 1
+    eval "$(awk '
+        $1 == "time" { print "T=" $2 }
+        $1 == "particles" { sub(":", "", $2); print "N=" $2 " NFLUID=" $3 " NESC=" $9 }
+        $1 == "pressure" { print "PMIN=" $2 " PMAX=" $4 }
+        $1 == "speed" { print "SMIN=" $2 " SMAX=" $4 }
+        $1 == "type" { print "TMIN=" $2 " TMAX=" $4 }' "$TMP/info")"
+}
+
+for dim in 3 2; do
+    run=$TMP/run$dim
+    if ! "$U" --make-run "$run" --dim $dim >"$TMP/out" 2>"$TMP/err"; then
+        ko "synthetic $dim-D run" "$(cat "$TMP/err")"
+        continue
+    fi
+    "$POST" vtk "$run" >"$TMP/out" 2>"$TMP/err"; rc=$?
+    nvtp=$(ls "$run"/vtk/particles_*.vtp 2>/dev/null | wc -l)
+    nvtu=$(ls "$run"/vtk/structure_*_*.vtu 2>/dev/null | wc -l)
+    want_vtu=$([ $dim = 3 ] && echo 6 || echo 3)
+    [ $rc -eq 0 ] && [ "$nvtp" -eq 3 ] && [ "$nvtu" -eq "$want_vtu" ] && [ -s "$run/vtk/particles.pvd" ] \
+        && grep -q "wrote 3 snapshots" "$TMP/out" \
+        && ok "$dim-D: vtk writes 3 .vtp, $want_vtu .vtu and the .pvd files into RUNDIR/vtk" \
+        || ko "$dim-D: vtk output" "rc $rc, $nvtp vtp, $nvtu vtu: $(cat "$TMP/err")"
+    ! ls "$run"/vtk/*.tmp* >/dev/null 2>&1 && ok "$dim-D: no temporary files left" || ko "$dim-D: no temporary files left" "$(ls "$run"/vtk)"
+
+    times=""
+    for s in 0 1 2; do
+        snap=$run/snap/snap_00000$s.h5
+        if ! snapinfo "$snap"; then
+            ko "$dim-D: info snapshot $s" "$(cat "$TMP/err")"
+            continue
+        fi
+        times="$times $T"
+        echo "vtp $run/vtk/particles_00000$s.vtp --points $N --pressure $PMIN $PMAX --speed $SMIN $SMAX --type $TMIN $TMAX --pressure-is-id-plus $((1000 * s))" >>"$CHECKS"
+    done
+    [ "$times" = " 0 0.05 0.1" ] && [ "$N" = $([ $dim = 3 ] && echo 360 || echo 240) ] && [ "$PMIN" = 2000 ] \
+        && ok "$dim-D: info reports times, particle count, pressure range" || ko "$dim-D: info" "times '$times', N $N, pmin $PMIN"
+    echo "pvd $run/vtk/particles.pvd --times $times" >>"$CHECKS"
+    # the structures of the last snapshot: one .vtu each and a .pvd series
+    celltype=$([ $dim = 3 ] && echo 9 || echo 3)
+    awk '$1 == "structure" { sub(":", "", $2); for (i = 1; i < NF; i++) if ($i == "deflection") print $2, $3, $5, $(i + 1), $(i + 3) }' "$TMP/info" >"$TMP/structs"
+    nst=0
+    while read -r name nodes cells dmin dmax; do
+        nst=$((nst + 1))
+        echo "vtu $run/vtk/structure_${name}_000002.vtu --points $nodes --cells $cells --cell-type $celltype --deflection $dmin $dmax" >>"$CHECKS"
+        echo "pvd $run/vtk/structure_$name.pvd --times $times" >>"$CHECKS"
+    done <"$TMP/structs"
+    [ $nst -eq $([ $dim = 3 ] && echo 2 || echo 1) ] && ok "$dim-D: info lists the structures ($nst)" || ko "$dim-D: info lists the structures" "$nst"
+
+    # --fluid-only: wall and dummy particles left out, escaped ones kept
+    "$POST" vtk "$run" -o "$TMP/fluid$dim/vtk" --fluid-only >"$TMP/out" 2>"$TMP/err" \
+        && ok "$dim-D: vtk --fluid-only -o (folder created)" || ko "$dim-D: vtk --fluid-only" "$(cat "$TMP/err")"
+    echo "vtp $TMP/fluid$dim/vtk/particles_000002.vtp --points $((NFLUID + NESC)) --type 0 3 --pressure-is-id-plus 2000" >>"$CHECKS"
+    # the same input gives the same bytes
+    "$POST" vtk "$run" -o "$TMP/again$dim" >/dev/null 2>&1
+    same=1
+    for f in "$run"/vtk/*; do cmp -s "$f" "$TMP/again$dim/$(basename "$f")" || same=0; done
+    [ $same = 1 ] && ok "$dim-D: a second conversion is byte-identical" || ko "$dim-D: a second conversion is byte-identical" "files differ"
+
+    # probes -> CSV
+    "$POST" probes "$run" >"$TMP/out" 2>"$TMP/err"; rc=$?
+    csv=$run/probes.csv
+    [ $rc -eq 0 ] && [ "$(head -n 1 "$csv")" = "time_s,P_Pa,W_m,A_m" ] \
+        && ok "$dim-D: probes CSV header names columns and units" || ko "$dim-D: probes CSV header" "rc $rc: $(head -n 1 "$csv" 2>&1) $(cat "$TMP/err")"
+    [ "$(wc -l <"$csv")" -eq 42 ] && [ "$(sed -n 4p "$csv")" = "0.005,200.5,0.095,-2e-05" ] \
+        && ok "$dim-D: probes CSV has 41 samples in %.9g" || ko "$dim-D: probes CSV rows" "$(wc -l <"$csv") lines, row 3: $(sed -n 4p "$csv")"
+    "$POST" probes "$run" -o "$TMP/p$dim.csv" >/dev/null 2>&1 && cmp -s "$csv" "$TMP/p$dim.csv" \
+        && ok "$dim-D: probes -o FILE" || ko "$dim-D: probes -o FILE" "differs or failed"
+done
+
+# every ParaView file through VTK's readers
+if "$PY" tests/vtk_check.py - <"$CHECKS" >"$TMP/py.out" 2>"$TMP/py.err"; then
+    cat "$TMP/py.out"
+else
+    cat "$TMP/py.out"
+    grep -q '^FAIL ' "$TMP/py.out" || ko "vtk_check.py" "exit code $?: $(tail -n 3 "$TMP/py.err")"
+fi
+# ... which must be able to fail: a cut .vtp and a wrong pressure rule
+head -c 9000 "$TMP/run3/vtk/particles_000001.vtp" >"$TMP/cut.vtp"
+"$PY" tests/vtk_check.py vtp "$TMP/cut.vtp" --points 360 >"$TMP/py.out" 2>&1; rc1=$?
+"$PY" tests/vtk_check.py vtp "$TMP/run3/vtk/particles_000001.vtp" --points 360 --pressure-is-id-plus 999 >"$TMP/py2.out" 2>&1; rc2=$?
+[ $rc1 -ne 0 ] && grep -q "FAIL .*/cut.vtp: read" "$TMP/py.out" && [ $rc2 -ne 0 ] && grep -q "FAIL .*pressure follows the particle id" "$TMP/py2.out" \
+    && ok "vtk_check.py detects a cut file and a reordering" || ko "vtk_check.py detects bad files" "rc $rc1 $rc2"
+
+# errors: exit codes and one-line messages
+errline() { [ "$(wc -l <"$TMP/err")" -eq 1 ] && grep -q "^mpsfem-post: error: $1" "$TMP/err"; }
+"$POST" vtk "$TMP/nope" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot read the snapshot folder $TMP/nope/snap: No such file" \
+    && ok "vtk on a missing run folder: exit 3, one line" || ko "vtk on a missing run folder" "rc $rc: $(cat "$TMP/err")"
+mkdir -p "$TMP/empty/snap"
+"$POST" vtk "$TMP/empty" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "no snapshots in $TMP/empty/snap" && [ ! -e "$TMP/empty/vtk" ] \
+    && ok "vtk on a run without snapshots: exit 2" || ko "vtk on a run without snapshots" "rc $rc: $(cat "$TMP/err")"
+: >"$TMP/afile"
+"$POST" vtk "$TMP/run2" -o "$TMP/afile/vtk" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot create folder $TMP/afile: a file of that name is in the way" \
+    && ok "vtk into an impossible folder: exit 3" || ko "vtk into an impossible folder" "rc $rc: $(cat "$TMP/err")"
+"$POST" probes "$TMP/run2" -o "$TMP/no/such/p.csv" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot create $TMP/no/such/p.csv.tmp[0-9]*: No such file" \
+    && ok "probes into a missing folder: exit 3" || ko "probes into a missing folder" "rc $rc: $(cat "$TMP/err")"
+"$POST" probes "$TMP/empty" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot read $TMP/empty/probes.h5" && [ ! -e "$TMP/empty/probes.csv" ] \
+    && ok "probes without probes.h5: exit 3, no CSV" || ko "probes without probes.h5" "rc $rc: $(cat "$TMP/err")"
+# a damaged snapshot in the middle of a run
+cp -r "$TMP/run3" "$TMP/bad"
+rm -rf "$TMP/bad/vtk"
+head -c 4000 "$TMP/run3/snap/snap_000001.h5" >"$TMP/bad/snap/snap_000001.h5"
+"$POST" vtk "$TMP/bad" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "$TMP/bad/snap/snap_000001.h5 is not a readable HDF5 file (truncated or corrupt?)" \
+    && [ ! -e "$TMP/bad/vtk/particles.pvd" ] && ! ls "$TMP"/bad/vtk/*.tmp* >/dev/null 2>&1 \
+    && ok "vtk stops at a truncated snapshot: exit 3, names the file" || ko "vtk on a truncated snapshot" "rc $rc: $(cat "$TMP/err")"
+"$POST" info "$TMP/run3/probes.h5" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "$TMP/run3/probes.h5 is not an mpsfem-snapshot file" \
+    && ok "info on a non-snapshot: exit 2" || ko "info on a non-snapshot" "rc $rc: $(cat "$TMP/err")"
+"$POST" vtk >/dev/null 2>"$TMP/err"; rc1=$?
+"$POST" frobnicate x >/dev/null 2>"$TMP/err2"; rc2=$?
+"$POST" probes "$TMP/run3" --fluid-only >/dev/null 2>"$TMP/err3"; rc3=$?
+[ $rc1 -eq 2 ] && [ $rc2 -eq 2 ] && [ $rc3 -eq 2 ] && grep -q "unknown command 'frobnicate'" "$TMP/err2" \
+    && grep -q "unknown option --fluid-only" "$TMP/err3" \
+    && ok "usage errors exit 2" || ko "usage errors exit 2" "rc $rc1 $rc2 $rc3"
+for c in vtk probes info; do
+    "$POST" $c --help | grep -q "^usage: mpsfem-post $c" && ok "mpsfem-post $c --help" || ko "mpsfem-post $c --help" "no usage"
+done
+version=$(sed -n 's/^#define MPSFEM_VERSION "\(.*\)"$/\1/p' common/model.h)
+[ "$("$POST" --version)" = "mpsfem-post $version" ] && ok "mpsfem-post --version" || ko "mpsfem-post --version" "$("$POST" --version)"
