@@ -266,6 +266,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->surf_thr = real(s, mp, "surface_threshold");
     c->surf_beta = real(s, mp, "surface_beta");
     c->grad = (int)real(s, mp, "gradient");
+    c->clamp_neg = (int)real(s, mp, "clamp_negative");
     c->coll_dist = real(s, mp, "collision_distance");
     c->coll_e = real(s, mp, "collision_restitution");
     c->ppe_tol = real(s, mp, "ppe_tol");

@@ -1,7 +1,9 @@
 /* pre_main.c - mpsfem-pre: case spec -> model file (particles, plate meshes), the first stage
  * of every pipeline.  Exit codes: 0 ok, 2 bad input or usage, 3 I/O, 5 out of memory. */
+#define _DEFAULT_SOURCE /* realpath, PATH_MAX */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -103,6 +105,13 @@ int main(int argc, char **argv)
         spec_release(&s);
         case_release(&c);
         return mf_err_exit_code(&e);
+    }
+    if (c.motion == MOTION_TABLE) { /* the solver reads the spec from the model: record an absolute path */
+        char abs[PATH_MAX], set[PATH_MAX + 32];
+        if (realpath(c.motion_file, abs)) {
+            snprintf(set, sizeof set, "motion.file=%s", abs);
+            spec_apply_set(&s, set, 0);
+        }
     }
     char *resolved = spec_resolved_text(&s);
     if (!resolved) {

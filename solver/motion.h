@@ -1,0 +1,34 @@
+/* motion.h - prescribed rigid motion of the tank (method.md section 4).
+ *
+ * The pose maps a tank-frame point X to the earth frame: x = R(t) (X - a) + a + d(t), a the
+ * axis point.  Roll: R = rotation about z by theta(t) = alpha(t) theta0 sin(2 pi t / T),
+ * alpha(t) = 0.5 (1 + tanh(2 pi t / T - pi)) for t < T (tanh ramp), 1 after; d = 0.  Table:
+ * translation and angles (Rz Ry Rx) interpolated linearly from a CSV time series.
+ */
+#ifndef MF_MOTION_H
+#define MF_MOTION_H
+
+#include "case.h"
+
+typedef struct motion {
+    int type, ramp;
+    double a[3], theta0, T;
+    int n;            /* table rows */
+    double *tab;      /* [n][7]: t, x, y, z, rx, ry, rz (s, m, rad) */
+} motion;
+
+mf_status motion_init(motion *m, const mf_case *c, mf_err *e);
+void motion_release(motion *m);
+
+/* R (row-major 3x3) and d at time t. */
+void motion_pose(const motion *m, double t, double R[9], double d[3]);
+/* Roll angle theta(t) (rad), 0 for other motions (reported in probes/logs). */
+double motion_roll_angle(const motion *m, double t);
+/* Earth-frame position and velocity of tank point X at t (velocity by a central difference
+ * of the pose over h = 1e-7 s: exact to round-off for the smooth roll law). */
+void motion_point(const motion *m, double t, const double X[3], double x[3], double v[3]);
+/* Earth -> tank frame: X = R^T (x - a - d) + a. */
+void motion_to_tank(const double R[9], const double d[3], const double a[3], const double x[3], double X[3]);
+void motion_to_earth(const double R[9], const double d[3], const double a[3], const double X[3], double x[3]);
+
+#endif

@@ -1,0 +1,525 @@
+/* mps.c - MPS operators and the semi-implicit time step.  See mps.h; equations are those of
+ * ../shared/method.md section 1 (paper eqs. 4-10). */
+#include "mps.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LIVE(t) ((t) == PT_FLUID || (t) == PT_WALL)
+
+void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, double *n0, double *n0_lap, double *lambda,
+                           double *F0)
+{
+    int K = (int)ceil(fmax(re_n, re_lap) / l0) + 1;
+    double sn = 0, sl = 0, slr2 = 0, F[3] = {0, 0, 0};
+    int kz0 = dim == 3 ? -K : 0, kz1 = dim == 3 ? K : 0;
+    for (int k = kz0; k <= kz1; k++)
+        for (int j = -K; j <= K; j++)
+            for (int i = -K; i <= K; i++) {
+                if (!i && !j && !k)
+                    continue;
+                double r = l0 * sqrt((double)(i * i + j * j + k * k));
+                double w = mps_w(r, re_n), wl = mps_w(r, re_lap);
+                sn += w;
+                sl += wl;
+                slr2 += wl * r * r;
+                if (j <= 0) { /* the half lattice below a surface particle: eq. 9 */
+                    F[0] += -i * l0 / r * w;
+                    F[1] += -j * l0 / r * w;
+                    F[2] += -k * l0 / r * w;
+                }
+            }
+    *n0 = sn;
+    *n0_lap = sl;
+    *lambda = slr2 / sl; /* eq. 7 */
+    double f = dim / sn;
+    *F0 = f * sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+}
+
+static double dist(const double *a, const double *b, int dim, double r[3])
+{
+    double d2 = 0;
+    r[2] = 0;
+    for (int k = 0; k < dim; k++) {
+        r[k] = b[k] - a[k];
+        d2 += r[k] * r[k];
+    }
+    return sqrt(d2);
+}
+
+mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
+{
+    memset(s, 0, sizeof *s);
+    mps_params *p = &s->par;
+    p->dim = m->dim;
+    p->l0 = m->l0;
+    p->re_n = c->re_n * m->l0;
+    p->re_lap = c->re_lap * m->l0;
+    mps_lattice_constants(p->dim, p->l0, p->re_n, p->re_lap, &p->n0, &p->n0_lap, &p->lambda, &p->F0);
+    p->rho = c->rho;
+    p->nu = c->nu;
+    p->g = c->g;
+    p->gamma = c->gamma;
+    p->surf_thr = c->surf_thr;
+    p->beta = c->surf_beta;
+    p->coll_dist = c->coll_dist * m->l0;
+    p->coll_e = c->coll_e;
+    p->grad = c->grad;
+    p->clamp_neg = c->clamp_neg;
+    p->ppe_tol = c->ppe_tol;
+    p->ppe_maxit = c->ppe_maxit;
+    p->precond = c->precond;
+    p->skin = 0.3 * m->l0;
+    double L = (c->wall_layers + c->dummy_layers) * m->l0;
+    for (int a = 0; a < 3; a++) {
+        p->in_lo[a] = a == 2 ? m->origin[2] : 0;
+        p->in_hi[a] = a == 2 ? -m->origin[2] : m->tank_eff[a];
+        p->box_lo[a] = p->in_lo[a] - L;
+        p->box_hi[a] = p->in_hi[a] + L;
+    }
+    if (m->dim == 2)
+        p->box_lo[2] = -1, p->box_hi[2] = 1;
+    p->roof = m->roof;
+    p->wall_top = m->wall_height;
+    if (!m->roof)
+        p->box_hi[1] = 1e3;
+
+    int np = s->np = m->np;
+    size_t n3 = (size_t)np * 3 + 3, n1 = (size_t)np + 1;
+    s->x = mf_calloc(e, n3, sizeof *s->x, "positions");
+    s->v = mf_calloc(e, n3, sizeof *s->v, "velocities");
+    s->X0 = mf_calloc(e, n3, sizeof *s->X0, "tank-frame positions");
+    s->xb = mf_calloc(e, n3, sizeof *s->xb, "build positions");
+    s->vs = mf_calloc(e, n3, sizeof *s->vs, "V*");
+    s->acc = mf_calloc(e, n3, sizeof *s->acc, "accelerations");
+    s->tmp = mf_calloc(e, n3, sizeof(double), "reorder buffer");
+    s->p = mf_calloc(e, n1, sizeof *s->p, "pressure");
+    s->n = mf_calloc(e, n1, sizeof *s->n, "number density");
+    s->rhs = mf_calloc(e, n1, sizeof *s->rhs, "PPE right-hand side");
+    s->sol = mf_calloc(e, n1, sizeof *s->sol, "PPE solution");
+    s->type = mf_calloc(e, n1, sizeof *s->type, "types");
+    s->surf = mf_calloc(e, n1, sizeof *s->surf, "surface flags");
+    s->need = mf_calloc(e, n1, sizeof *s->need, "list flags");
+    s->id = mf_calloc(e, n1, sizeof *s->id, "ids");
+    s->sid = mf_calloc(e, n1, sizeof *s->sid, "structure ids");
+    s->row = mf_calloc(e, n1, sizeof *s->row, "PPE rows");
+    s->perm = mf_calloc(e, n1, sizeof *s->perm, "permutation");
+    if (!s->x || !s->v || !s->X0 || !s->xb || !s->vs || !s->acc || !s->tmp || !s->p || !s->n || !s->rhs || !s->sol ||
+        !s->type || !s->surf || !s->need || !s->id || !s->sid || !s->row || !s->perm) {
+        mps_release(s);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    memcpy(s->x, m->x, (size_t)np * 3 * sizeof *s->x);
+    memcpy(s->X0, m->x, (size_t)np * 3 * sizeof *s->X0);
+    memcpy(s->type, m->type, (size_t)np);
+    memcpy(s->sid, m->sid, (size_t)np * sizeof *s->sid);
+    for (int i = 0; i < np; i++)
+        s->id[i] = i;
+    return MF_OK;
+}
+
+void mps_release(mps_sys *s)
+{
+    if (!s)
+        return;
+    free(s->x);
+    free(s->v);
+    free(s->p);
+    free(s->X0);
+    free(s->n);
+    free(s->type);
+    free(s->surf);
+    free(s->id);
+    free(s->sid);
+    free(s->need);
+    free(s->xb);
+    free(s->vs);
+    free(s->acc);
+    free(s->rhs);
+    free(s->sol);
+    free(s->row);
+    free(s->perm);
+    free(s->tmp);
+    nbr_release(&s->nl);
+    ppe_release(&s->ppe);
+    memset(s, 0, sizeof *s);
+}
+
+void mps_place_walls(mps_sys *s, const motion *mo, double t)
+{
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++)
+        if (s->type[i] == PT_WALL || s->type[i] == PT_DUMMY)
+            motion_point(mo, t, &s->X0[3 * i], &s->x[3 * i], &s->v[3 * i]);
+}
+
+/* ---- ordering and lists ------------------------------------------------------------- */
+
+static void permute_d(double *a, const int *perm, int np, int w, double *tmp)
+{
+    for (int k = 0; k < np; k++)
+        memcpy(&tmp[(size_t)w * k], &a[(size_t)w * perm[k]], (size_t)w * sizeof *a);
+    memcpy(a, tmp, (size_t)np * (size_t)w * sizeof *a);
+}
+
+static void permute_i(int *a, const int *perm, int np, int *tmp)
+{
+    for (int k = 0; k < np; k++)
+        tmp[k] = a[perm[k]];
+    memcpy(a, tmp, (size_t)np * sizeof *a);
+}
+
+static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
+{
+    for (int k = 0; k < np; k++)
+        tmp[k] = a[perm[k]];
+    memcpy(a, tmp, (size_t)np);
+}
+
+/* Sort by cell, then build lists for fluid and for the walls fluid can reach. */
+static mf_status rebuild(mps_sys *s, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    int np = s->np;
+    double cutoff = fmax(p->re_n, p->re_lap) + p->skin;
+    MF_CHECK(e, nbr_sort(&s->nl, p->dim, np, s->x, cutoff, s->perm, e));
+    double *tmp = s->tmp;
+    permute_d(s->x, s->perm, np, 3, tmp);
+    permute_d(s->v, s->perm, np, 3, tmp);
+    permute_d(s->X0, s->perm, np, 3, tmp);
+    permute_d(s->p, s->perm, np, 1, tmp);
+    permute_d(s->n, s->perm, np, 1, tmp);
+    permute_i(s->id, s->perm, np, (int *)tmp);
+    permute_i(s->sid, s->perm, np, (int *)tmp);
+    permute_c(s->type, s->perm, np, (signed char *)tmp);
+    permute_c(s->surf, s->perm, np, (signed char *)tmp);
+    unsigned char *fluid = (unsigned char *)tmp;
+    for (int i = 0; i < np; i++)
+        fluid[i] = s->type[i] == PT_FLUID;
+    nbr_near(&s->nl, np, fluid, s->need);
+    for (int i = 0; i < np; i++)
+        s->need[i] = s->type[i] == PT_FLUID || (s->type[i] == PT_WALL && s->need[i]);
+    MF_CHECK(e, nbr_build(&s->nl, np, s->x, s->need, cutoff, e));
+    memcpy(s->xb, s->x, (size_t)np * 3 * sizeof *s->x);
+    s->built = 1;
+    return MF_OK;
+}
+
+static double max_disp(const mps_sys *s)
+{
+    double m = 0;
+    int dim = s->par.dim;
+#pragma omp parallel for schedule(static) reduction(max : m)
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] == PT_ESCAPED)
+            continue;
+        double r[3];
+        double d = dist(&s->xb[3 * i], &s->x[3 * i], dim, r);
+        m = d > m ? d : m;
+    }
+    return m; /* max is exact: no ordering issue */
+}
+
+/* ---- operators ---------------------------------------------------------------------- */
+
+/* Viscous term nu <lap V>_i (eq. 6, Laplacian radius) plus gravity, for fluid particles. */
+static void explicit_accel(mps_sys *s)
+{
+    const mps_params *p = &s->par;
+    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        double a[3] = {0, 0, 0}, r[3];
+        const double *vi = &s->v[3 * i];
+        for (int k = st[i]; k < st[i + 1]; k++) {
+            int j = nb[k];
+            if (!LIVE(s->type[j]))
+                continue;
+            double w = mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_lap);
+            for (int q = 0; q < dim; q++)
+                a[q] += (s->v[3 * j + q] - vi[q]) * w;
+        }
+        for (int q = 0; q < 3; q++)
+            s->acc[3 * i + q] = c * a[q];
+        s->acc[3 * i + 1] -= p->g;
+    }
+}
+
+/* Inelastic collisions of pairs closer than coll_dist (a common MPS stabiliser; Jacobi
+ * update from the velocities before the pass, so the result does not depend on order). */
+static void collisions(mps_sys *s, double dt)
+{
+    const mps_params *p = &s->par;
+    if (p->coll_dist <= 0)
+        return;
+    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    double *dv = s->acc;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++) {
+        double d[3] = {0, 0, 0}, r[3];
+        if (s->type[i] == PT_FLUID)
+            for (int k = st[i]; k < st[i + 1]; k++) {
+                int j = nb[k];
+                if (!LIVE(s->type[j]))
+                    continue;
+                double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+                if (rij >= p->coll_dist || rij == 0)
+                    continue;
+                double vr = 0;
+                for (int q = 0; q < dim; q++)
+                    vr += (s->v[3 * j + q] - s->v[3 * i + q]) * r[q] / rij;
+                if (vr >= 0)
+                    continue;
+                double f = s->type[j] == PT_WALL ? 1 + p->coll_e : 0.5 * (1 + p->coll_e);
+                for (int q = 0; q < dim; q++)
+                    d[q] += f * vr * r[q] / rij;
+            }
+        for (int q = 0; q < 3; q++)
+            dv[3 * i + q] = d[q];
+    }
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++)
+        if (s->type[i] == PT_FLUID)
+            for (int q = 0; q < dim; q++) {
+                s->v[3 * i + q] += dv[3 * i + q];
+                s->x[3 * i + q] += dt * dv[3 * i + q];
+            }
+}
+
+/* Number density n_i = sum_j W(r_ij, re_n) and the free-surface flag (eqs. 9-10):
+ * |F_i| > thr |F|0, F_i = d/n0 sum_j (r_i - r_j)/|r_ij| W_ij, or n_i < beta n0. */
+static void density_and_surface(mps_sys *s)
+{
+    const mps_params *p = &s->par;
+    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++) {
+        if (!s->need[i] || !LIVE(s->type[i])) {
+            s->n[i] = 0;
+            s->surf[i] = s->type[i] == PT_WALL; /* walls no fluid reaches: P = 0 */
+            continue;
+        }
+        double n = 0, F[3] = {0, 0, 0}, r[3];
+        for (int k = st[i]; k < st[i + 1]; k++) {
+            int j = nb[k];
+            if (s->type[j] == PT_ESCAPED)
+                continue;
+            double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+            double w = mps_w(rij, p->re_n);
+            if (w == 0)
+                continue;
+            n += w;
+            for (int q = 0; q < dim; q++)
+                F[q] -= r[q] / rij * w;
+        }
+        s->n[i] = n;
+        double f = dim / p->n0 * sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+        s->surf[i] = (p->beta > 0 && n < p->beta * p->n0) || f > p->surf_thr * p->F0;
+    }
+}
+
+/* Assemble A = -lap (eq. 6) over the unknowns and b = -(eq. 8 source); warm start from P. */
+static mf_status assemble(mps_sys *s, double dt, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    int np = s->np, n = 0;
+    for (int i = 0; i < np; i++)
+        s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n++ : -1;
+    MF_CHECK(e, ppe_reserve(&s->ppe, n, 0, e));
+    int *rp = s->ppe.rowptr;
+    /* pass 1: entries per row (diagonal + unknown neighbours within re_lap) */
+    double re2 = p->re_lap * p->re_lap;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < np; i++) {
+        if (s->row[i] < 0)
+            continue;
+        int cnt = 1;
+        double r[3];
+        for (int k = st[i]; k < st[i + 1]; k++) {
+            int j = nb[k];
+            if (s->row[j] >= 0) {
+                double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+                cnt += d * d < re2;
+            }
+        }
+        rp[s->row[i] + 1] = cnt;
+    }
+    rp[0] = 0;
+    for (int r = 0; r < n; r++)
+        rp[r + 1] += rp[r];
+    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)rp[n], e));
+    rp = s->ppe.rowptr;
+    int *col = s->ppe.col;
+    double *val = s->ppe.val;
+    double c = 2.0 * dim / (p->n0_lap * p->lambda);
+    double cdiv = (1 - p->gamma) * p->rho / dt * dim / p->n0, cpc = p->gamma * p->rho / (dt * dt);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < np; i++) {
+        int ri = s->row[i];
+        if (ri < 0)
+            continue;
+        int k0 = rp[ri], kk = k0 + 1;
+        double diag = 0, div = 0, r[3];
+        const double *vi = &s->v[3 * i];
+        for (int k = st[i]; k < st[i + 1]; k++) {
+            int j = nb[k];
+            if (!LIVE(s->type[j]))
+                continue;
+            double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+            double wl = mps_w(d, p->re_lap), wn = mps_w(d, p->re_n);
+            diag += c * wl;
+            if (s->row[j] >= 0 && d * d < re2) {
+                col[kk] = s->row[j];
+                val[kk++] = -c * wl;
+            }
+            if (wn > 0) { /* divergence, eq. 5 */
+                double dv = 0;
+                for (int q = 0; q < dim; q++)
+                    dv += (s->v[3 * j + q] - vi[q]) * r[q];
+                div += dv / (d * d) * wn;
+            }
+        }
+        col[k0] = ri;
+        val[k0] = diag;
+        /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap */
+        s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
+        s->sol[ri] = s->p[i];
+    }
+    return MF_OK;
+}
+
+/* <grad P>_i, eq. 4 (sum form) or the classic P_j - P_min form, and the correction step. */
+static void correct(mps_sys *s, double dt, mps_step_stats *stt)
+{
+    const mps_params *p = &s->par;
+    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    double cg = dim / p->n0, vmax = 0, amax = 0;
+#define P_EFF(P) (p->clamp_neg && (P) < 0 ? 0.0 : (P))
+#pragma omp parallel for schedule(static) reduction(max : vmax, amax)
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        double g[3] = {0, 0, 0}, r[3], pi = P_EFF(s->p[i]), pmin = pi;
+        if (p->grad == GRAD_MIN)
+            for (int k = st[i]; k < st[i + 1]; k++) {
+                int j = nb[k];
+                if (LIVE(s->type[j]) && P_EFF(s->p[j]) < pmin && mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
+                    pmin = P_EFF(s->p[j]);
+            }
+        for (int k = st[i]; k < st[i + 1]; k++) {
+            int j = nb[k];
+            if (!LIVE(s->type[j]))
+                continue;
+            double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+            double w = mps_w(d, p->re_n);
+            if (w == 0)
+                continue;
+            double ph = p->grad == GRAD_SUM ? P_EFF(s->p[j]) + pi : P_EFF(s->p[j]) - pmin;
+            for (int q = 0; q < dim; q++)
+                g[q] += ph * r[q] / (d * d) * w;
+        }
+        double a2 = 0;
+        for (int q = 0; q < 3; q++) {
+            double a = q < dim ? -cg * g[q] / p->rho : 0;
+            s->acc[3 * i + q] = a;
+            a2 += a * a;
+        }
+        amax = a2 > amax ? a2 : amax;
+    }
+    /* apply only once every gradient is known: neighbours are read at r* */
+#pragma omp parallel for schedule(static) reduction(max : vmax)
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        double v2 = 0;
+        for (int q = 0; q < dim; q++) {
+            s->v[3 * i + q] += dt * s->acc[3 * i + q];
+            s->x[3 * i + q] += dt * dt * s->acc[3 * i + q];
+            v2 += s->v[3 * i + q] * s->v[3 * i + q];
+        }
+        vmax = v2 > vmax ? v2 : vmax;
+    }
+#undef P_EFF
+    stt->vmax = sqrt(vmax);
+    stt->amax = sqrt(amax);
+}
+
+/* NaN/Inf anywhere in the fluid, then particles that left the tank (tank frame). */
+static mf_status guards(mps_sys *s, const motion *mo, double t, mps_step_stats *stt, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    double R[9], d[3];
+    motion_pose(mo, t, R, d);
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        const double *x = &s->x[3 * i], *v = &s->v[3 * i];
+        if (!isfinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2] + s->p[i]))
+            return MF_ERR(e, MF_ENUM, "non-finite state of particle %d (x = %g %g %g, v = %g %g %g, P = %g)", s->id[i], x[0],
+                          x[1], x[2], v[0], v[1], v[2], s->p[i]);
+        double X[3];
+        motion_to_tank(R, d, mo->a, x, X);
+        int out = 0;
+        for (int a = 0; a < p->dim; a++)
+            out |= X[a] < p->box_lo[a] || X[a] > p->box_hi[a];
+        if (!p->roof && X[1] > p->wall_top) /* above an open tank's walls: out once beside them */
+            for (int a = 0; a < p->dim; a++)
+                out |= a != 1 && (X[a] < p->in_lo[a] || X[a] > p->in_hi[a]);
+        if (out) {
+            s->type[i] = PT_ESCAPED;
+            s->v[3 * i] = s->v[3 * i + 1] = s->v[3 * i + 2] = 0;
+            s->p[i] = 0;
+            s->nescaped++;
+            stt->escaped_now++;
+        }
+    }
+    return MF_OK;
+}
+
+mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *stt, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    memset(stt, 0, sizeof *stt);
+    if (!s->built || max_disp(s) > p->skin / 2) {
+        MF_CHECK(e, rebuild(s, e));
+        stt->rebuilt = 1;
+    }
+    /* 1. explicit part: viscosity and gravity, then move; walls to their pose at t + dt */
+    explicit_accel(s);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++)
+        if (s->type[i] == PT_FLUID)
+            for (int q = 0; q < p->dim; q++) {
+                s->v[3 * i + q] += dt * s->acc[3 * i + q];
+                s->x[3 * i + q] += dt * s->v[3 * i + q];
+            }
+    mps_place_walls(s, mo, t + dt);
+    collisions(s, dt);
+    if (max_disp(s) > p->skin / 2) {
+        MF_CHECK(e, rebuild(s, e));
+        stt->rebuilt = 1;
+    }
+    /* 2. pressure: n*, free surface, PPE */
+    density_and_surface(s);
+    MF_CHECK(e, assemble(s, dt, e));
+    stt->nunknown = s->ppe.n;
+    stt->ppe_iter = ppe_pcg(&s->ppe, s->rhs, s->sol, p->ppe_tol, p->ppe_maxit, p->precond, &stt->ppe_relres);
+    if (!(stt->ppe_relres < 1e-2) && s->ppe.n > 0)
+        return MF_ERR(e, MF_ENUM, "pressure solve diverged: relative residual %.3g after %d iterations (%d unknowns)",
+                      stt->ppe_relres, stt->ppe_iter, s->ppe.n);
+    int nsurf = 0;
+    for (int i = 0; i < s->np; i++) {
+        s->p[i] = s->row[i] >= 0 ? s->sol[s->row[i]] : 0.0;
+        nsurf += s->type[i] == PT_FLUID && s->surf[i];
+    }
+    stt->nsurface = nsurf;
+    /* 3. correction */
+    correct(s, dt, stt);
+    MF_CHECK(e, guards(s, mo, t + dt, stt, e));
+    return MF_OK;
+}

@@ -1,0 +1,87 @@
+/* mps.h - the MPS particle system and one time step (method.md section 1).
+ *
+ * The fluid is computed in the earth frame; wall and dummy particles ride on the tank, their
+ * tank-frame positions X0 mapped by the motion's pose every step.  One step:
+ *   1. explicit:   V* = V + dt (nu lap V + g),  r* = r + dt V*            (fluid)
+ *      walls move to the pose at t + dt; optional collision model on close pairs
+ *   2. PPE:        lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0   (eq. 8)
+ *                  P = 0 on free-surface particles (eqs. 9-10), walls solved, dummies not
+ *   3. correction: V = V* - dt/rho grad P,  r = r* + dt (V - V*)
+ * Particles live in cell order (nbr.h); id[] maps a slot to the particle's model index.
+ */
+#ifndef MF_MPS_H
+#define MF_MPS_H
+
+#include "case.h"
+#include "model.h"
+#include "motion.h"
+#include "nbr.h"
+#include "ppe.h"
+
+enum { PT_ESCAPED = 3 };
+
+typedef struct mps_params {
+    int dim;
+    double l0, re_n, re_lap;      /* m (radii already multiplied by l0) */
+    double n0, n0_lap, lambda, F0;/* lattice constants: number density (re_n, re_lap), eq. 7, |F|0 */
+    double rho, nu, g;            /* kg/m^3, m^2/s, m/s^2 */
+    double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
+    double coll_dist, coll_e;     /* m, - */
+    int grad;                     /* GRAD_SUM or GRAD_MIN */
+    int clamp_neg;                /* gradient of max(P, 0) */
+    double ppe_tol;
+    int ppe_maxit, precond;
+    double skin;                  /* Verlet skin, m */
+    double box_lo[3], box_hi[3];  /* tank frame: outside the wall shell a fluid particle has escaped */
+    double in_lo[3], in_hi[3];    /* tank frame: the interior */
+    double wall_top;              /* open tank: above this (tank frame) and outside the walls = escaped */
+    int roof;
+} mps_params;
+
+typedef struct mps_step_stats {
+    int ppe_iter;                 /* PCG iterations */
+    double ppe_relres;
+    int nunknown, nsurface;
+    int rebuilt;                  /* neighbour lists rebuilt this step */
+    int escaped_now;              /* particles that escaped this step */
+    double vmax, amax;            /* largest fluid speed (m/s) and pressure acceleration (m/s^2) */
+} mps_step_stats;
+
+typedef struct mps_sys {
+    mps_params par;
+    int np, nescaped;
+    double *x, *v, *p, *X0, *n;   /* [np][3] m, [np][3] m/s, [np] Pa, [np][3] m tank frame, [np] - */
+    signed char *type, *surf;
+    int *id, *sid;
+    /* work */
+    unsigned char *need;
+    double *xb, *vs, *acc, *rhs, *sol;
+    int *row, *perm;
+    void *tmp;
+    nbr_list nl;
+    ppe_sys ppe;
+    int built;
+} mps_sys;
+
+/* Kernel of Zhang, Wan & Hino (2014), method.md section 1: W = re / (0.85 r + 0.15 re) - 1. */
+static inline double mps_w(double r, double re)
+{
+    return r < re ? re / (0.85 * r + 0.15 * re) - 1.0 : 0.0;
+}
+
+/* Lattice constants of a particle inside (n0, lambda) and on the flat surface (|F|0) of the
+ * initial square/cubic lattice of spacing l0. */
+void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, double *n0, double *n0_lap, double *lambda,
+                           double *F0);
+
+/* Set up from the model (all particles, in model order, then cell-sorted) and the case. */
+mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e);
+void mps_release(mps_sys *s);
+
+/* Put walls and dummies at their pose for time t (positions and velocities). */
+void mps_place_walls(mps_sys *s, const motion *mo, double t);
+
+/* Advance from t to t + dt. */
+mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *st, mf_err *e);
+
+#endif

@@ -1,0 +1,43 @@
+/* nbr.h - neighbour search by cell lists, and the cell ordering of particles.
+ *
+ * Particles are sorted by cell (stable counting sort: deterministic for any thread count)
+ * so that neighbours sit close in memory.  The lists are Verlet lists: every pair closer
+ * than cutoff = re_max + skin, rebuilt when some particle has moved more than skin / 2 since
+ * the last build.  Only particles flagged in `need` get a list (fluid, and walls that fluid
+ * can reach); every particle can appear as a neighbour.
+ */
+#ifndef MF_NBR_H
+#define MF_NBR_H
+
+#include "err.h"
+
+typedef struct nbr_list {
+    int np;          /* particles (slots) covered */
+    int *start;      /* [np + 1]: neighbours of i are idx[start[i] .. start[i + 1]) */
+    int *idx;
+    size_t cap;      /* capacity of idx */
+    /* cell grid of the last build */
+    int dim, ncell[3];
+    double lo[3], h; /* grid origin and cell size, m */
+    int *cell_start; /* [ncells + 1] after sorting */
+    int *cell;       /* [np] cell of each particle */
+    size_t cell_cap, np_cap;
+} nbr_list;
+
+/* Cell-sort permutation of x[np][3] on a grid of cell size h:
+ * perm[k] = old index of the particle that goes to slot k.  Also fills the grid of l. */
+mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int *perm, mf_err *e);
+
+/* Build lists for the particles with need[i] != 0 (x already in cell order: call after
+ * nbr_sort and applying perm).  Pairs with distance < cutoff, j != i, in cell-scan order. */
+mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e);
+
+/* Flag particles within one cell (3^dim block) of a cell holding a particle with src[i]. */
+void nbr_near(const nbr_list *l, int np, const unsigned char *src, unsigned char *out);
+
+void nbr_release(nbr_list *l);
+
+/* Brute-force reference (tests): count of j != i with |x_j - x_i| < cutoff. */
+int nbr_brute_count(int np, const double *x, int i, double cutoff);
+
+#endif

@@ -1,0 +1,148 @@
+/* ppe.c - CSR storage and deterministic PCG.  See ppe.h. */
+#include "ppe.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+mf_status ppe_reserve(ppe_sys *s, int n, size_t nnz, mf_err *e)
+{
+    if (n + 1 > s->n_cap) {
+        int cap = (n + 1) * 5 / 4 + 16;
+        int nb = cap / PPE_BLOCK + 2;
+        int *rp = realloc(s->rowptr, (size_t)cap * sizeof *rp);
+        if (rp)
+            s->rowptr = rp;
+        double *v[5] = {0};
+        double **w[5] = {&s->r, &s->z, &s->d, &s->q, &s->part};
+        int ok = rp != NULL;
+        for (int k = 0; k < 5 && ok; k++) {
+            v[k] = realloc(*w[k], (size_t)(k == 4 ? nb : cap) * sizeof **w[k]);
+            if (v[k])
+                *w[k] = v[k];
+            else
+                ok = 0;
+        }
+        if (!ok)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the pressure system (%d rows)", n);
+        s->n_cap = cap;
+    }
+    if (nnz > s->nnz_cap) {
+        size_t cap = nnz * 5 / 4 + 64;
+        int *c = realloc(s->col, cap * sizeof *c);
+        if (c)
+            s->col = c;
+        double *v = realloc(s->val, cap * sizeof *v);
+        if (v)
+            s->val = v;
+        if (!c || !v)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the pressure system (%zu entries)", nnz);
+        s->nnz_cap = cap;
+    }
+    s->n = n;
+    return MF_OK;
+}
+
+void ppe_matvec(const ppe_sys *s, const double *x, double *y)
+{
+    const int *rp = s->rowptr, *col = s->col;
+    const double *val = s->val;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->n; i++) {
+        double acc = 0;
+        for (int k = rp[i]; k < rp[i + 1]; k++)
+            acc += val[k] * x[col[k]];
+        y[i] = acc;
+    }
+}
+
+/* sum_i a_i b_i in fixed blocks: the same bits for any thread count */
+static double dot(const ppe_sys *s, const double *a, const double *b)
+{
+    int n = s->n, nb = (n + PPE_BLOCK - 1) / PPE_BLOCK;
+    double *part = s->part;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < nb; k++) {
+        int i1 = (k + 1) * PPE_BLOCK < n ? (k + 1) * PPE_BLOCK : n;
+        double acc = 0;
+        for (int i = k * PPE_BLOCK; i < i1; i++)
+            acc += a[i] * b[i];
+        part[k] = acc;
+    }
+    double sum = 0;
+    for (int k = 0; k < nb; k++)
+        sum += part[k];
+    return sum;
+}
+
+static void precondition(const ppe_sys *s, int precond, const double *r, double *z)
+{
+    const int *rp = s->rowptr;
+    const double *val = s->val;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->n; i++)
+        z[i] = precond == 1 ? r[i] / val[rp[i]] : r[i];
+}
+
+int ppe_pcg(ppe_sys *s, const double *b, double *x, double tol, int maxit, int precond, double *relres)
+{
+    int n = s->n;
+    double *r = s->r, *z = s->z, *d = s->d, *q = s->q;
+    double bnorm = sqrt(dot(s, b, b));
+    if (n == 0 || bnorm == 0) {
+        for (int i = 0; i < n; i++)
+            x[i] = 0;
+        *relres = 0;
+        return 0;
+    }
+    ppe_matvec(s, x, q);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; i++)
+        r[i] = b[i] - q[i];
+    double rn = sqrt(dot(s, r, r));
+    if (rn <= tol * bnorm) {
+        *relres = rn / bnorm;
+        return 0;
+    }
+    precondition(s, precond, r, z);
+    memcpy(d, z, (size_t)n * sizeof *d);
+    double rz = dot(s, r, z);
+    int it = 0;
+    while (it < maxit) {
+        ppe_matvec(s, d, q);
+        double dq = dot(s, d, q);
+        if (!(dq > 0)) /* breakdown: the matrix is not positive definite here */
+            break;
+        double alpha = rz / dq;
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < n; i++) {
+            x[i] += alpha * d[i];
+            r[i] -= alpha * q[i];
+        }
+        it++;
+        rn = sqrt(dot(s, r, r));
+        if (rn <= tol * bnorm || !isfinite(rn))
+            break;
+        precondition(s, precond, r, z);
+        double rz1 = dot(s, r, z), beta = rz1 / rz;
+        rz = rz1;
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < n; i++)
+            d[i] = z[i] + beta * d[i];
+    }
+    *relres = rn / bnorm;
+    return it;
+}
+
+void ppe_release(ppe_sys *s)
+{
+    free(s->rowptr);
+    free(s->col);
+    free(s->val);
+    free(s->r);
+    free(s->z);
+    free(s->d);
+    free(s->q);
+    free(s->part);
+    memset(s, 0, sizeof *s);
+}

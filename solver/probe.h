@@ -1,0 +1,21 @@
+/* probe.h - sensor estimators, evaluated in the tank frame (method.md section 4).
+ *
+ * pressure: kernel-weighted mean P = sum_j W(r_j, R) P_j / sum_j W(r_j, R) over the fluid and
+ *           wall particles within the probe radius R of the probe point (gauge pressure: the
+ *           free surface is at P = 0); 0 when no particle is within R (a dry sensor).
+ * wave:     free-surface elevation above the floor at the probe's (x, z): the highest fluid
+ *           particle within R horizontally, plus l0 / 2 (the top of its cell); 0 when dry.
+ * displacement: deflection of a structure at the probe point (filled in by the coupling).
+ */
+#ifndef MF_PROBE_H
+#define MF_PROBE_H
+
+#include "case.h"
+#include "motion.h"
+#include "mps.h"
+
+/* Evaluate the pressure and wave probes of c at time t into val[nprobe] (displacement probes
+ * are left untouched). */
+void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, double *val);
+
+#endif

@@ -1,0 +1,265 @@
+/* run.c - the solver's time loop: steps, probes, snapshots, progress and the run summary.
+ * See run.h. */
+#define _POSIX_C_SOURCE 200809L
+#include "run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "case.h"
+#include "model.h"
+#include "motion.h"
+#include "mps.h"
+#include "probe.h"
+#include "runio.h"
+
+typedef struct run_stats {
+    long steps, rebuilds;
+    double dt_min, dt_max;
+    long ppe_sum;
+    int ppe_max, warnings, ppe_warn;
+    double wall0, last_warn;
+} run_stats;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static mf_status write_text(const char *dir, const char *name, const char *text, mf_err *e)
+{
+    char path[1100], tmp[1200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return MF_ERR(e, MF_EIO, "cannot write %s: %s", tmp, strerror(errno));
+    int bad = fputs(text, f) < 0;
+    bad |= fflush(f) != 0 || fsync(fileno(f)) != 0;
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path)) {
+        unlink(tmp);
+        return MF_ERR(e, MF_EIO, "cannot write %s (disk full?)", path);
+    }
+    return MF_OK;
+}
+
+static mf_status write_snapshot(const char *rundir, int index, const mps_sys *s, int step, double t, mf_err *e)
+{
+    runio_snap sn = {.dim = s->par.dim, .step = step, .np = s->np, .time = t, .x = s->x, .v = s->v, .p = s->p,
+                     .type = s->type, .surface = s->surf, .id = s->id, .nstruct = 0, .st = NULL};
+    return runio_write_snapshot(rundir, index, &sn, e);
+}
+
+static void fmt_eta(double s, char *buf, size_t n)
+{
+    if (!isfinite(s) || s < 0)
+        snprintf(buf, n, "?");
+    else if (s < 120)
+        snprintf(buf, n, "%.0fs", s);
+    else if (s < 7200)
+        snprintf(buf, n, "%.0fm%02.0fs", floor(s / 60), fmod(s, 60));
+    else
+        snprintf(buf, n, "%.0fh%02.0fm", floor(s / 3600), fmod(s / 60, 60));
+}
+
+static mf_status write_summary(const char *rundir, const char *status, const run_stats *rs, double t, int np, int nfluid,
+                               int nescaped, mf_err *e)
+{
+    double wall = now() - rs->wall0;
+    char buf[2048];
+    snprintf(buf, sizeof buf,
+             "# mpsfem-solver run summary\n"
+             "status = %s\nsteps = %ld\nt_end_s = %.9g\nwall_s = %.3f\ndt_min_s = %.6g\ndt_max_s = %.6g\n"
+             "ppe_iter_mean = %.2f\nppe_iter_max = %d\nparticles = %d\nfluid_particles = %d\n"
+             "particle_steps_per_s = %.6g\nfluid_particle_steps_per_s = %.6g\nescaped = %d\nwarnings = %d\n"
+             "ppe_not_converged = %d\nneighbour_rebuilds = %ld\nthreads = %d\n",
+             status, rs->steps, t, wall, rs->steps ? rs->dt_min : 0, rs->dt_max, rs->steps ? (double)rs->ppe_sum / rs->steps : 0,
+             rs->ppe_max, np, nfluid, wall > 0 ? np * (double)rs->steps / wall : 0,
+             wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->rebuilds,
+             omp_get_max_threads());
+    return write_text(rundir, "summary.txt", buf, e);
+}
+
+/* Next time step: fixed, or CFL-adaptive on the largest speed and pressure acceleration. */
+static double next_dt(const mf_case *c, const mps_step_stats *last, double t)
+{
+    double dt = c->dt;
+    if (c->adaptive) {
+        dt = c->dt_max;
+        if (last->vmax > 0)
+            dt = fmin(dt, c->cfl * c->l0 / last->vmax);
+        double a = last->amax + c->g;
+        dt = fmin(dt, c->cfl * sqrt(c->l0 / a));
+        if (c->nu > 0)
+            dt = fmin(dt, 0.2 * c->l0 * c->l0 / c->nu);
+        dt = fmax(dt, c->dt_min);
+    }
+    if (t + dt > c->t_end)
+        dt = c->t_end - t;
+    return dt;
+}
+
+static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *c, mf_err *e)
+{
+    motion mo;
+    mps_sys s;
+    runio_probes pr = {0};
+    MF_CHECK(e, motion_init(&mo, c, e));
+    mf_status st = mps_init(&s, m, c, e);
+    if (st) {
+        motion_release(&mo);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    st = runio_probes_init(&pr, c->dim, c->nprobe, e);
+    double *val = calloc((size_t)c->nprobe + 1, sizeof *val);
+    if (!st && !val)
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
+    for (int k = 0; !st && k < c->nprobe; k++) {
+        snprintf(pr.name[k], sizeof pr.name[k], "%s", c->probe[k].name);
+        pr.type[k] = c->probe[k].type;
+        memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
+    }
+    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9};
+    mps_step_stats last = {0};
+    double t = 0, last_print = now(), tstart_wall = now();
+    long step = 0;
+    int snap = 0;
+    double next_out = 0, next_snap = 0;
+    const double eps = 1e-9 * c->dt;
+    mps_place_walls(&s, &mo, 0);
+    int tty = isatty(2);
+    while (!st) {
+        if (t >= next_out - eps) {
+            probe_sample(c, &s, &mo, t, val);
+            st = runio_probes_append(&pr, t, val, e);
+            next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
+            while (c->out_dt > 0 && next_out <= t + eps)
+                next_out += c->out_dt;
+        }
+        if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
+            st = write_snapshot(o->rundir, snap++, &s, (int)step, t, e);
+            next_snap += c->snap_dt;
+            while (next_snap <= t + eps)
+                next_snap += c->snap_dt;
+        }
+        if (st || t >= c->t_end - eps)
+            break;
+        double dt = next_dt(c, &last, t);
+        st = mps_step(&s, &mo, t, dt, &last, e);
+        if (st) {
+            mf_err_frame(e, __FILE__, __LINE__, __func__);
+            char where[64];
+            snprintf(where, sizeof where, " at step %ld (t = %.6g s)", step + 1, t + dt);
+            size_t len = strlen(e->msg);
+            if (len + strlen(where) < sizeof e->msg)
+                memcpy(e->msg + len, where, strlen(where) + 1);
+            break;
+        }
+        step++;
+        t = c->adaptive ? t + dt : (t + dt >= c->t_end - eps ? c->t_end : step * c->dt);
+        rs.steps = step;
+        rs.dt_min = fmin(rs.dt_min, dt);
+        rs.dt_max = fmax(rs.dt_max, dt);
+        rs.ppe_sum += last.ppe_iter;
+        rs.ppe_max = last.ppe_iter > rs.ppe_max ? last.ppe_iter : rs.ppe_max;
+        rs.rebuilds += last.rebuilt;
+        if (last.ppe_relres > c->ppe_tol * 1.0001 && s.ppe.n > 0) {
+            rs.ppe_warn++;
+            rs.warnings++;
+        }
+        if (last.escaped_now) {
+            rs.warnings++;
+            if (!o->quiet && now() - rs.last_warn > 5 && (rs.last_warn = now()) > 0) /* one line per 5 s */
+                fprintf(stderr, "mpsfem-solver: warning: %d particle%s left the tank at step %ld (t = %.6g s); %d in all\n",
+                        last.escaped_now, last.escaped_now > 1 ? "s" : "", step, t, s.nescaped);
+        }
+        double w = now();
+        if (!o->quiet && (w - last_print > (tty ? 0.5 : 10) || t >= c->t_end - eps)) {
+            double rate = step / (w - tstart_wall), eta = (c->t_end - t) / (t / (w - tstart_wall));
+            char es[32];
+            fmt_eta(eta, es, sizeof es);
+            fprintf(stderr, "%st = %.4f / %.4f s  step %ld  %.1f steps/s  dt %.3g s  PPE %d it  ETA %s%s", tty ? "\r" : "",
+                    t, c->t_end, step, rate, dt, last.ppe_iter, es, tty ? "   " : "\n");
+            last_print = w;
+        }
+    }
+    if (!o->quiet && isatty(2))
+        fputc('\n', stderr);
+    /* outputs are written whatever happened: the history up to the failure is kept */
+    mf_err e2;
+    mf_err_clear(&e2);
+    mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
+    if (!st2)
+        st2 = write_summary(o->rundir, st ? "failed" : "ok", &rs, t, s.np, m->nfluid, s.nescaped, &e2);
+    if (!st && st2)
+        *e = e2, st = st2;
+    if (!o->quiet && !st) {
+        double wall = now() - rs.wall0;
+        fprintf(stderr,
+                "mpsfem-solver: done: %ld steps to t = %.6g s in %.1f s; dt %.3g..%.3g s; PPE %.1f it mean, %d max; "
+                "%.3g particle-steps/s; %d escaped; %d warnings\n",
+                rs.steps, t, wall, rs.steps ? rs.dt_min : 0, rs.dt_max, rs.steps ? (double)rs.ppe_sum / rs.steps : 0,
+                rs.ppe_max, wall > 0 ? s.np * (double)rs.steps / wall : 0, s.nescaped, rs.warnings);
+    }
+    free(val);
+    runio_probes_release(&pr);
+    mps_release(&s);
+    motion_release(&mo);
+    return st;
+}
+
+mf_status run_solver(const run_opts *o, mf_err *e)
+{
+    if (o->threads > 0)
+        omp_set_num_threads(o->threads);
+    mf_model m;
+    MF_CHECK(e, model_read(&m, o->model, e));
+    spec s = {0};
+    mf_case c;
+    memset(&c, 0, sizeof c);
+    mf_status st = case_load(&c, &s, o->model, m.spec_text, o->nset, o->sets, 1, e);
+    if (st) {
+        spec_print_errors(&s, "mpsfem-solver");
+        goto done;
+    }
+    if (mkdir(o->rundir, 0777) && errno != EEXIST) {
+        st = MF_ERR(e, MF_EIO, "cannot create run directory %s: %s", o->rundir, strerror(errno));
+        goto done;
+    }
+    char *resolved = spec_resolved_text(&s);
+    if (!resolved) {
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
+        goto done;
+    }
+    st = write_text(o->rundir, "spec.txt", resolved, e);
+    free(resolved);
+    if (st)
+        goto done;
+    if (m.nstruct > 0 && m.nfluid > 0) {
+        st = MF_ERR(e, MF_EINPUT,
+                    "%s has elastic structures and fluid: fluid-structure coupling is not implemented yet "
+                    "(run the rigid case, or a structure-only scene)",
+                    o->model);
+        goto done;
+    }
+    if (m.nfluid == 0) {
+        st = MF_ERR(e, MF_EINPUT, "%s has no fluid: structure-only scenes are not wired into the solver yet", o->model);
+        goto done;
+    }
+    st = run_fluid(o, &m, &c, e);
+done:
+    spec_release(&s);
+    case_release(&c);
+    model_release(&m);
+    return st;
+}
