@@ -117,9 +117,9 @@ static mf_status check_snap(const runio_snap *s, mf_err *e)
 {
     if (s->dim != 2 && s->dim != 3)
         return MF_ERR(e, MF_ENOMEM, "internal error: snapshot with dim = %d", s->dim);
-    if (s->np < 1)
+    if (s->np < 0)
         return MF_ERR(e, MF_ENOMEM, "internal error: snapshot with %d particles", s->np);
-    if (!s->x || !s->v || !s->p || !s->type || !s->surface || !s->id)
+    if (s->np > 0 && (!s->x || !s->v || !s->p || !s->type || !s->surface || !s->id)) /* 0: structure-only scene */
         return MF_ERR(e, MF_ENOMEM, "internal error: snapshot with a NULL particle array");
     if (s->nstruct < 0 || (s->nstruct > 0 && !s->st))
         return MF_ERR(e, MF_ENOMEM, "internal error: snapshot with %d structures and no array", s->nstruct);

@@ -17,6 +17,7 @@
 #include "model.h"
 #include "motion.h"
 #include "mps.h"
+#include "plate.h"
 #include "probe.h"
 #include "runio.h"
 
@@ -218,6 +219,155 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     return st;
 }
 
+
+/* ---- structure-only scenes ------------------------------------------------------------ */
+
+/* The plate_desc of a structure of the model. */
+static plate_desc plate_desc_of(const mf_model *m, const model_structure *p)
+{
+    plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
+                    .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
+                    .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2};
+    for (int k = 0; k < 4; k++)
+        d.edge[k] = k < p->nedges ? (plate_edge)p->edge[k] : PLATE_CLAMPED;
+    return d;
+}
+
+/* Deflection at a tank-frame point of structure p from its nodal deflections w: bilinear
+ * (plates) or linear (beams) interpolation in the element holding the point. */
+static double deflection_at(const model_structure *p, int dim, const double *w, const double pos[3])
+{
+    double du = p->lu / p->nu, u = (pos[p->uaxis] - p->origin[p->uaxis]) / du;
+    int i = (int)floor(u);
+    i = i < 0 ? 0 : (i >= p->nu ? p->nu - 1 : i);
+    double s = u - i;
+    if (dim == 2)
+        return (1 - s) * w[i] + s * w[i + 1];
+    double dv = p->lv / p->nv, v = (pos[p->vaxis] - p->origin[p->vaxis]) / dv;
+    int j = (int)floor(v);
+    j = j < 0 ? 0 : (j >= p->nv ? p->nv - 1 : j);
+    double r = v - j;
+    int n0 = j * (p->nu + 1) + i, n1 = n0 + p->nu + 1;
+    return (1 - s) * (1 - r) * w[n0] + s * (1 - r) * w[n0 + 1] + (1 - s) * r * w[n1] + s * r * w[n1 + 1];
+}
+
+/* Current node positions: rest position plus w along the outward normal. */
+static void node_positions(const model_structure *p, const double *w, double *x)
+{
+    for (int n = 0; n < p->nnodes; n++) {
+        memcpy(&x[3 * n], &p->node[3 * n], 3 * sizeof *x);
+        x[3 * n + p->axis] += p->normal_sign * w[n];
+    }
+}
+
+/* A scene with structures and no fluid: each plate under its uniform load_pressure, or in
+ * free vibration from the static deflection (initial = static).  Only the FEM is run. */
+static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_case *c, mf_err *e)
+{
+    int ns = m->nstruct;
+    plate **pl = calloc((size_t)ns, sizeof *pl);
+    double **w = calloc((size_t)ns, sizeof *w), **pn = calloc((size_t)ns, sizeof *pn), **xn = calloc((size_t)ns, sizeof *xn);
+    runio_struct *rs_st = calloc((size_t)ns, sizeof *rs_st);
+    runio_probes pr = {0};
+    double *val = calloc((size_t)c->nprobe + 1, sizeof *val);
+    mf_status st = pl && w && pn && xn && rs_st && val ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
+    for (int k = 0; !st && k < ns; k++) {
+        const model_structure *p = &m->st[k];
+        plate_desc d = plate_desc_of(m, p);
+        st = plate_new(&d, c->dt, &pl[k], e);
+        w[k] = calloc((size_t)p->nnodes, sizeof *w[k]);
+        pn[k] = calloc((size_t)p->nnodes, sizeof *pn[k]);
+        xn[k] = calloc((size_t)p->nnodes * 3, sizeof *xn[k]);
+        if (!st && (!w[k] || !pn[k] || !xn[k]))
+            st = MF_ERR(e, MF_ENOMEM, "out of memory");
+        for (int n = 0; !st && n < p->nnodes; n++)
+            pn[k][n] = p->load_pressure;
+        if (!st && p->initial == STRUCT_STATIC) {
+            st = plate_static(pl[k], NULL, pn[k], e);
+            memset(pn[k], 0, (size_t)p->nnodes * sizeof *pn[k]); /* the load is released at t = 0 */
+        }
+        rs_st[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert,
+                                  .node = xn[k], .deflection = w[k], .elem = p->elem};
+    }
+    if (!st)
+        st = runio_probes_init(&pr, c->dim, c->nprobe, e);
+    for (int k = 0; !st && k < c->nprobe; k++) {
+        snprintf(pr.name[k], sizeof pr.name[k], "%s", c->probe[k].name);
+        pr.type[k] = c->probe[k].type;
+        memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
+    }
+    run_stats rs = {.dt_min = c->dt, .dt_max = c->dt, .wall0 = now()};
+    double t = 0, next_out = 0, next_snap = 0, eps = 1e-9 * c->dt, last_print = now();
+    long step = 0;
+    int snap = 0, tty = isatty(2);
+    while (!st) {
+        for (int k = 0; k < ns; k++)
+            plate_deflection(pl[k], w[k]);
+        if (t >= next_out - eps) {
+            for (int q = 0; q < c->nprobe; q++)
+                val[q] = c->probe[q].type == PROBE_DISPLACEMENT
+                             ? deflection_at(&m->st[c->probe[q].structure], m->dim, w[c->probe[q].structure], c->probe[q].pos)
+                             : 0.0;
+            st = runio_probes_append(&pr, t, val, e);
+            next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
+        }
+        if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
+            for (int k = 0; k < ns; k++)
+                node_positions(&m->st[k], w[k], xn[k]);
+            runio_snap sn = {.dim = m->dim, .step = (int)step, .np = 0, .time = t, .nstruct = ns, .st = rs_st};
+            st = runio_write_snapshot(o->rundir, snap++, &sn, e);
+            next_snap += c->snap_dt;
+        }
+        if (st || t >= c->t_end - eps)
+            break;
+        for (int k = 0; !st && k < ns; k++)
+            st = plate_step(pl[k], NULL, pn[k], e);
+        step++;
+        t = step * c->dt >= c->t_end - eps ? c->t_end : step * c->dt;
+        rs.steps = step;
+        double wt = now();
+        if (!o->quiet && wt - last_print > (tty ? 0.5 : 10)) {
+            fprintf(stderr, "%st = %.4f / %.4f s  step %ld  %.0f steps/s%s", tty ? "\r" : "", t, c->t_end, step,
+                    step / (wt - rs.wall0), tty ? "   " : "\n");
+            last_print = wt;
+        }
+    }
+    if (!o->quiet && tty)
+        fputc('\n', stderr);
+    mf_err e2;
+    mf_err_clear(&e2);
+    mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
+    if (!st2)
+        st2 = write_summary(o->rundir, st ? "failed" : "ok", &rs, t, 0, 0, 0, &e2);
+    if (!st && st2)
+        *e = e2, st = st2;
+    if (!st && !o->quiet) {
+        double wall = now() - rs.wall0;
+        fprintf(stderr, "mpsfem-solver: done: structure-only scene, %d plate%s, %ld steps to t = %.6g s in %.2f s "
+                        "(%.1f ms per 1000 steps); Keff factored once per plate: %s\n",
+                ns, ns == 1 ? "" : "s", step, t, wall, step ? 1e6 * wall / step : 0.0,
+                ns && plate_nfactor(pl[0]) == 1 ? "yes" : "no");
+    }
+    for (int k = 0; k < ns; k++) {
+        if (pl)
+            plate_free(&pl[k]);
+        if (w)
+            free(w[k]);
+        if (pn)
+            free(pn[k]);
+        if (xn)
+            free(xn[k]);
+    }
+    free(pl);
+    free(w);
+    free(pn);
+    free(xn);
+    free(rs_st);
+    free(val);
+    runio_probes_release(&pr);
+    return st;
+}
+
 mf_status run_solver(const run_opts *o, mf_err *e)
 {
     if (o->threads > 0)
@@ -252,11 +402,7 @@ mf_status run_solver(const run_opts *o, mf_err *e)
                     o->model);
         goto done;
     }
-    if (m.nfluid == 0) {
-        st = MF_ERR(e, MF_EINPUT, "%s has no fluid: structure-only scenes are not wired into the solver yet", o->model);
-        goto done;
-    }
-    st = run_fluid(o, &m, &c, e);
+    st = m.nfluid == 0 ? run_structures(o, &m, &c, e) : run_fluid(o, &m, &c, e);
 done:
     spec_release(&s);
     case_release(&c);

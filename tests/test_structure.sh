@@ -1,0 +1,31 @@
+# test_structure.sh - a structure-only scene through the three programs (cases/plate_clamped.spec):
+# the 0.5 x 0.12 m clamped wall plate, static deflection under 100 Pa against alpha q a^4 / D
+# (alpha 0.002611, refdata/clamped_plate.csv), then free vibration from that deflection: the
+# period from the centre deflection's zero crossings against lambda^2 / a^2 sqrt(D / (rho t))
+# (lambda^2 = 22.761).  Model only what the scene needs: no particles are made.
+. tests/lib.sh
+$BIN/mpsfem-pre cases/plate_clamped.spec -o "$TMP/m.h5" >"$TMP/pre.out" 2>&1 || ko "preprocess" "$(cat "$TMP/pre.out")"
+grep -q "particles: 0 fluid, 0 wall, 0 dummy, 0 total" "$TMP/pre.out" && ok "no particles for a structure-only scene" \
+    || ko "no particles for a structure-only scene" "$(cat "$TMP/pre.out")"
+$BIN/mpsfem-solver "$TMP/m.h5" -o "$TMP/run" --set time.snapshot_interval=0.05 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && ok "structure-only run" || ko "structure-only run" "rc $rc: $(cat "$TMP/err")"
+grep -q "Keff factored once per plate: yes" "$TMP/err" && ok "Keff factored once" || ko "Keff factored once" "$(cat "$TMP/err")"
+echo "# $(grep -o '[0-9.]* ms per 1000 steps' "$TMP/err") for the 600-element wall (structure-only run, dt = 1e-4 s)"
+$BIN/mpsfem-post probes "$TMP/run" -o "$TMP/p.csv" >/dev/null || ko "probes csv" "failed"
+awk -F, 'BEGIN { n = 0; k = 0 } NR > 1 { t[n] = $1; w[n] = $2; n++ }
+END {
+    D = 40e6 * 0.004^3 / (12 * (1 - 0.3^2)); ws = 0.002611 * 100 * 0.12^4 / D
+    e = w[0] / ws - 1
+    printf "# static centre deflection %.6g m, alpha q a^4 / D = %.6g m: %+.3f %%\n", w[0], ws, 100 * e
+    if (e < 0) e = -e
+    print (e < 0.01 ? "PASS" : "FAIL") " static deflection within 1 % of alpha q a^4 / D"
+    for (i = 0; i < n; i++) m += w[i] / n
+    for (i = 1; i < n; i++) if (w[i - 1] < m && w[i] >= m) z[k++] = t[i - 1] + (m - w[i - 1]) / (w[i] - w[i - 1]) * (t[i] - t[i - 1])
+    T = (z[k - 1] - z[0]) / (k - 1); Tth = 2 * 3.14159265358979 / (22.761 / 0.12^2 * sqrt(D / (1800 * 0.004)))
+    e = T / Tth - 1
+    printf "# free-vibration period %.6f s from %d crossings, lambda^2 theory %.6f s: %+.3f %%\n", T, k, Tth, 100 * e
+    if (e < 0) e = -e
+    print (e < 0.02 ? "PASS" : "FAIL") " first period within 2 % of lambda^2 theory"
+}' "$TMP/p.csv"
+$BIN/mpsfem-post vtk "$TMP/run" >/dev/null && [ -s "$TMP/run/vtk/structure_wall.pvd" ] && ok "plate mesh written for ParaView" \
+    || ko "plate mesh written for ParaView" "no structure_wall.pvd"
