@@ -73,6 +73,9 @@ demo: all
 	@mkdir -p runs/demo
 	$(BIN)/mpsfem-pre cases/tank3d_e40.spec -o runs/demo/model.h5
 
+bench: all
+	@sh scripts/bench.sh
+
 docs: $(BIN)/mpsfem-pre
 	@sh scripts/gen_docs.sh
 
