@@ -1,6 +1,6 @@
 # mpsfem - top-level build.  `make` builds bin/mpsfem-{pre,solver,post}; `make test` runs the
 # test suite (unit tests also under ASan/UBSan); `make demo` runs the default case;
-# `make bench` measures speed; `make study` runs the paper's parametric study (pipelines/).
+# `make bench` measures speed; `make verify` runs the fluid verification cases.
 # GNU Make only.  Dependencies come from Debian 12 (`make deps` installs what is missing).
 
 CC      = gcc
@@ -25,7 +25,7 @@ UNIT_BIN   = $(patsubst tests/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
 PROGS = $(BIN)/mpsfem-pre $(BIN)/mpsfem-solver $(BIN)/mpsfem-post
 
-.PHONY: all deps test unit sanitize demo bench docs study clean
+.PHONY: all deps test unit sanitize demo bench verify docs clean
 .DELETE_ON_ERROR:
 
 all: deps $(PROGS)
@@ -75,6 +75,11 @@ demo: all
 
 bench: all
 	@sh scripts/bench.sh
+
+# fluid verification against references (hydrostatic, dam break, sloshing); not yet all
+# passing, so not part of `make test` (see issue notes)
+verify: all
+	@sh scripts/verify_fluid.sh
 
 docs: $(BIN)/mpsfem-pre
 	@sh scripts/gen_docs.sh

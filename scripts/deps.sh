@@ -2,7 +2,7 @@
 # deps.sh - install the Debian 12 packages mpsfem needs, when missing (called by `make deps`).
 # As root it runs apt-get; otherwise it prints the exact command and fails.
 set -eu
-PKGS="libhdf5-dev hdf5-tools libsuitesparse-dev pkg-config gnuplot-nox python3-vtk9"
+PKGS="libhdf5-dev hdf5-tools libsuitesparse-dev pkg-config gnuplot-nox python3-vtk9 python3-h5py"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
