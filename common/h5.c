@@ -18,6 +18,7 @@ void h5_quiet(void)
 mf_status h5_create_tmp(const char *final, char *tmp, size_t ntmp, hid_t *fid, mf_err *e)
 {
     snprintf(tmp, ntmp, "%s.tmp%ld", final, (long)getpid());
+    errno = 0; /* HDF5 does not always set it: do not report a stale one */
     *fid = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (*fid < 0)
         return MF_ERR(e, MF_EIO, "cannot create %s (for %s): %s", tmp, final, errno ? strerror(errno) : "HDF5 error");

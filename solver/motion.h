@@ -25,7 +25,8 @@ void motion_pose(const motion *m, double t, double R[9], double d[3]);
 /* Roll angle theta(t) (rad), 0 for other motions (reported in probes/logs). */
 double motion_roll_angle(const motion *m, double t);
 /* Earth-frame position and velocity of tank point X at t (velocity by a central difference
- * of the pose over h = 1e-7 s: exact to round-off for the smooth roll law). */
+ * of the pose over h = 1e-7 s: about 1e-9 m/s of round-off for points within a metre of
+ * the axis; exact slopes of a piecewise-linear table away from its rows). */
 void motion_point(const motion *m, double t, const double X[3], double x[3], double v[3]);
 /* Earth -> tank frame: X = R^T (x - a - d) + a. */
 void motion_to_tank(const double R[9], const double d[3], const double a[3], const double x[3], double X[3]);
