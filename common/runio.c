@@ -197,6 +197,10 @@ static mf_status write_structures(hid_t f, const runio_snap *s, mf_err *e)
             st = h5_put_double(g, "nodes", (size_t)t->nnodes, 3, t->node, "m", e);
         if (!st)
             st = h5_put_double(g, "deflection", (size_t)t->nnodes, 0, t->deflection, "m", e);
+        if (!st && t->velocity)
+            st = h5_put_double(g, "velocity", (size_t)t->nnodes, 0, t->velocity, "m/s", e);
+        if (!st && t->moment)
+            st = h5_put_double(g, "moment", (size_t)t->nnodes, 3, t->moment, "N m/m (m_u, m_v, m_uv)", e);
         if (!st)
             st = h5_put_int(g, "elements", (size_t)t->nelem, (size_t)t->nvert, t->elem, "node index", e);
         H5Gclose(g);

@@ -54,6 +54,9 @@ typedef struct runio_struct {       /* one elastic structure in a snapshot (opti
     const double *node;             /* [nnodes][3] current earth-frame positions, m */
     const double *deflection;       /* [nnodes] m */
     const int *elem;                /* [nelem][nvert] node indices from 0 */
+    const double *velocity;         /* optional [nnodes] m/s (dataset "velocity") */
+    const double *moment;           /* optional [nnodes][3] N m/m: m_u, m_v, m_uv (beams: m_u, 0, 0)
+                                     * (dataset "moment") */
 } runio_struct;
 
 typedef struct runio_snap {         /* what the solver hands over; nothing is kept */

@@ -267,10 +267,11 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     int ns = m->nstruct;
     plate **pl = calloc((size_t)ns, sizeof *pl);
     double **w = calloc((size_t)ns, sizeof *w), **pn = calloc((size_t)ns, sizeof *pn), **xn = calloc((size_t)ns, sizeof *xn);
+    double **wd = calloc((size_t)ns, sizeof *wd), **mo = calloc((size_t)ns, sizeof *mo), *mtmp = NULL;
     runio_struct *rs_st = calloc((size_t)ns, sizeof *rs_st);
     runio_probes pr = {0};
     double *val = calloc((size_t)c->nprobe + 1, sizeof *val);
-    mf_status st = pl && w && pn && xn && rs_st && val ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
+    mf_status st = pl && w && pn && xn && wd && mo && rs_st && val ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
     for (int k = 0; !st && k < ns; k++) {
         const model_structure *p = &m->st[k];
         plate_desc d = plate_desc_of(m, p);
@@ -278,7 +279,9 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         w[k] = calloc((size_t)p->nnodes, sizeof *w[k]);
         pn[k] = calloc((size_t)p->nnodes, sizeof *pn[k]);
         xn[k] = calloc((size_t)p->nnodes * 3, sizeof *xn[k]);
-        if (!st && (!w[k] || !pn[k] || !xn[k]))
+        wd[k] = calloc((size_t)p->nnodes, sizeof *wd[k]);
+        mo[k] = calloc((size_t)p->nnodes * 3, sizeof *mo[k]);
+        if (!st && (!w[k] || !pn[k] || !xn[k] || !wd[k] || !mo[k]))
             st = MF_ERR(e, MF_ENOMEM, "out of memory");
         for (int n = 0; !st && n < p->nnodes; n++)
             pn[k][n] = p->load_pressure;
@@ -287,8 +290,14 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             memset(pn[k], 0, (size_t)p->nnodes * sizeof *pn[k]); /* the load is released at t = 0 */
         }
         rs_st[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert,
-                                  .node = xn[k], .deflection = w[k], .elem = p->elem};
+                                  .node = xn[k], .deflection = w[k], .elem = p->elem, .velocity = wd[k],
+                                  .moment = mo[k]};
     }
+    int nmax = 0;
+    for (int k = 0; k < ns; k++)
+        nmax = m->st[k].nnodes > nmax ? m->st[k].nnodes : nmax;
+    if (!st && !(mtmp = calloc((size_t)nmax * 3 + 1, sizeof *mtmp)))
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
     if (!st)
         st = runio_probes_init(&pr, c->dim, c->nprobe, e);
     for (int k = 0; !st && k < c->nprobe; k++) {
@@ -312,8 +321,15 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
         }
         if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
-            for (int k = 0; k < ns; k++)
+            for (int k = 0; k < ns; k++) {
+                int nn = m->st[k].nnodes;
                 node_positions(&m->st[k], w[k], xn[k]);
+                plate_velocity(pl[k], wd[k]);
+                plate_moments(pl[k], mtmp, mtmp + nn, mtmp + 2 * nn); /* -> [nnodes][3] */
+                for (int n = 0; n < nn; n++)
+                    for (int q = 0; q < 3; q++)
+                        mo[k][3 * n + q] = m->dim == 3 || q == 0 ? mtmp[q * nn + n] : 0.0;
+            }
             runio_snap sn = {.dim = m->dim, .step = (int)step, .np = 0, .time = t, .nstruct = ns, .st = rs_st};
             st = runio_write_snapshot(o->rundir, snap++, &sn, e);
             next_snap += c->snap_dt;
@@ -357,7 +373,14 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             free(pn[k]);
         if (xn)
             free(xn[k]);
+        if (wd)
+            free(wd[k]);
+        if (mo)
+            free(mo[k]);
     }
+    free(wd);
+    free(mo);
+    free(mtmp);
     free(pl);
     free(w);
     free(pn);

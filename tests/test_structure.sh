@@ -29,3 +29,16 @@ END {
 }' "$TMP/p.csv"
 $BIN/mpsfem-post vtk "$TMP/run" >/dev/null && [ -s "$TMP/run/vtk/structure_wall.pvd" ] && ok "plate mesh written for ParaView" \
     || ko "plate mesh written for ParaView" "no structure_wall.pvd"
+# snapshots carry the plate's velocity and nodal bending moments: at the static start the
+# centre moment across the short side is close to the clamped strip's q a^2 / 24 (b/a = 4.17)
+# and m_u = nu m_v (cylindrical bending); 3 % allows for the finite aspect ratio
+/usr/bin/python3 - "$TMP/run/snap/snap_000000.h5" <<'PY'
+import sys, h5py
+g = h5py.File(sys.argv[1], "r")["structures/wall"]
+m, v = g["moment"][:], g["velocity"][:]
+c = 6 * 51 + 25                      # node (25, 6): the centre of the 50 x 12 mesh
+strip = 100 * 0.12 ** 2 / 24
+print("# centre moments m_u %.5f, m_v %.5f N m/m; clamped strip q a^2/24 = %.5f (%+.2f %%)" % (m[c, 0], m[c, 1], strip, 100 * (m[c, 1] / strip - 1)))
+print(("PASS" if abs(m[c, 1] / strip - 1) < 0.03 and abs(m[c, 0] / (0.3 * m[c, 1]) - 1) < 0.03 else "FAIL") + " plate moments in the snapshot")
+print(("PASS" if v.shape == (663,) and abs(v).max() == 0 else "FAIL") + " plate velocity in the snapshot (zero at the static start)")
+PY

@@ -70,7 +70,8 @@ static void make_structure(synth *y, int k, const char *name, double x0, int nu,
                 el[3] = n0 + nu + 1;
             }
         }
-    *t = (runio_struct){y->names[k], nn, ne, nvert, y->node[k], y->defl[k], y->elem[k]};
+    *t = (runio_struct){.name = y->names[k], .nnodes = nn, .nelem = ne, .nvert = nvert, .node = y->node[k],
+                        .deflection = y->defl[k], .elem = y->elem[k]};
 }
 
 /* np particles in a random memory order; values are functions of the ID and the snapshot */
