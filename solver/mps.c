@@ -141,6 +141,8 @@ void mps_release(mps_sys *s)
     free(s->row);
     free(s->perm);
     free(s->tmp);
+    free(s->sstart);
+    free(s->sidx);
     nbr_release(&s->nl);
     ppe_release(&s->ppe);
     memset(s, 0, sizeof *s);
@@ -177,6 +179,48 @@ static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
     memcpy(a, tmp, (size_t)np);
 }
 
+/* The short list: the pairs of the Verlet list closer than re_n + skin at the build
+ * positions, in the same order.  In 3-D with re_lap = 4 l0 it is about 7 times shorter. */
+static mf_status short_list(mps_sys *s, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    const int *st = s->nl.start, *nb = s->nl.idx, np = s->np, dim = p->dim;
+    double cut = p->re_n + p->skin;
+    int *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
+    if (!ss)
+        return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
+    s->sstart = ss;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < np; i++) {
+        int cnt = 0;
+        double r[3];
+        for (int k = st[i]; k < st[i + 1]; k++)
+            cnt += dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut;
+        ss[i + 1] = cnt;
+    }
+    ss[0] = 0;
+    for (int i = 0; i < np; i++)
+        ss[i + 1] += ss[i];
+    if ((size_t)ss[np] + 1 > s->scap) {
+        size_t cap = (size_t)ss[np] * 5 / 4 + 64;
+        int *q = realloc(s->sidx, cap * sizeof *q);
+        if (!q)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for %d short neighbour pairs", ss[np]);
+        s->sidx = q;
+        s->scap = cap;
+    }
+    int *si = s->sidx;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < np; i++) {
+        int kk = ss[i];
+        double r[3];
+        for (int k = st[i]; k < st[i + 1]; k++)
+            if (dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut)
+                si[kk++] = nb[k];
+    }
+    return MF_OK;
+}
+
 /* Sort by cell, then build lists for fluid and for the walls fluid can reach. */
 static mf_status rebuild(mps_sys *s, mf_err *e)
 {
@@ -202,6 +246,22 @@ static mf_status rebuild(mps_sys *s, mf_err *e)
         s->need[i] = s->type[i] == PT_FLUID || (s->type[i] == PT_WALL && s->need[i]);
     MF_CHECK(e, nbr_build(&s->nl, np, s->x, s->need, cutoff, e));
     memcpy(s->xb, s->x, (size_t)np * 3 * sizeof *s->x);
+    MF_CHECK(e, short_list(s, e));
+    s->built = 1;
+    return MF_OK;
+}
+
+mf_status mps_relist(mps_sys *s, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    double cutoff = fmax(p->re_n, p->re_lap) + p->skin;
+    MF_CHECK(e, nbr_sort(&s->nl, p->dim, s->np, s->xb, cutoff, s->perm, e));
+    for (int k = 0; k < s->np; k++)
+        if (s->perm[k] != k)
+            return MF_ERR(e, MF_EINPUT, "restored particles are not in the cell order of their last neighbour build "
+                                        "(slot %d): not a state written by a checkpoint", k);
+    MF_CHECK(e, nbr_build(&s->nl, s->np, s->xb, s->need, cutoff, e));
+    MF_CHECK(e, short_list(s, e));
     s->built = 1;
     return MF_OK;
 }
@@ -256,7 +316,7 @@ static void collisions(mps_sys *s, double dt)
     const mps_params *p = &s->par;
     if (p->coll_dist <= 0)
         return;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -295,7 +355,7 @@ static void collisions(mps_sys *s, double dt)
 static void density_and_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (!s->need[i] || !LIVE(s->type[i])) {
@@ -397,7 +457,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 static void correct(mps_sys *s, double dt, mps_step_stats *stt)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cg = dim / p->n0, vmax = 0, amax = 0;
 #define P_EFF(P) (p->clamp_neg && (P) < 0 ? 0.0 : (P))
 #pragma omp parallel for schedule(static) reduction(max : vmax, amax)

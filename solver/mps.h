@@ -58,7 +58,9 @@ typedef struct mps_sys {
     double *xb, *vs, *acc, *rhs, *sol;
     int *row, *perm;
     void *tmp;
-    nbr_list nl;
+    nbr_list nl;                  /* pairs within max(re_n, re_lap) + skin */
+    int *sstart, *sidx;           /* the same pairs within re_n + skin, same order (short operators) */
+    size_t scap;
     ppe_sys ppe;
     int built;
 } mps_sys;
@@ -80,6 +82,12 @@ void mps_release(mps_sys *s);
 
 /* Put walls and dummies at their pose for time t (positions and velocities). */
 void mps_place_walls(mps_sys *s, const motion *mo, double t);
+
+/* After restoring a checkpoint (x, v, p, X0, type, id, sid, xb, need, nescaped in slot
+ * order): rebuild the neighbour lists exactly as the last build made them, from xb and need,
+ * without reordering, so that a resumed run continues bitwise like an uninterrupted one.
+ * MF_EINPUT when the restored state is not in the cell order of xb (not a checkpoint). */
+mf_status mps_relist(mps_sys *s, mf_err *e);
 
 /* Advance from t to t + dt. */
 mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *st, mf_err *e);
