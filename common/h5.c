@@ -15,23 +15,6 @@ void h5_quiet(void)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
-mf_status h5_create_tmp(const char *final, char *tmp, size_t ntmp, hid_t *fid, mf_err *e)
-{
-    snprintf(tmp, ntmp, "%s.tmp%ld", final, (long)getpid());
-    errno = 0; /* HDF5 does not always set it: do not report a stale one */
-    *fid = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (*fid < 0)
-        return MF_ERR(e, MF_EIO, "cannot create %s (for %s): %s", tmp, final, errno ? strerror(errno) : "HDF5 error");
-    return MF_OK;
-}
-
-void h5_abandon(hid_t fid, const char *tmp)
-{
-    if (fid >= 0)
-        H5Fclose(fid);
-    unlink(tmp);
-}
-
 static int fsync_path(const char *path, int dir)
 {
     int fd = open(path, dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
@@ -42,21 +25,61 @@ static int fsync_path(const char *path, int dir)
     return r;
 }
 
-mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e)
+/* Files are built in memory (HDF5's core driver, no backing store) and only committed to
+ * disk by h5_commit() with plain write(), fsync() and rename(): every disk failure (full
+ * disk, file-size limit, EIO) is then an ordinary write() error, nothing half-written ever
+ * carries the final name, and HDF5 never holds an open file whose flush failed (HDF5 1.10
+ * crashes at exit in that state).  The cost is memory of about the file's size. */
+mf_status h5_create_tmp(const char *final, char *tmp, size_t ntmp, hid_t *fid, mf_err *e)
 {
-    if (H5Fflush(fid, H5F_SCOPE_GLOBAL) < 0 || H5Fclose(fid) < 0) {
-        unlink(tmp);
-        return MF_ERR(e, MF_EIO, "cannot write %s: HDF5 flush failed (disk full?)", final);
+    snprintf(tmp, ntmp, "%s.tmp%ld", final, (long)getpid());
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0 || H5Pset_fapl_core(fapl, 1 << 20, 0) < 0) {
+        if (fapl >= 0)
+            H5Pclose(fapl);
+        return MF_ERR(e, MF_ENOMEM, "HDF5: cannot set up an in-memory file for %s", final);
     }
-    if (fsync_path(tmp, 0)) {
-        int err = errno;
-        unlink(tmp);
-        return MF_ERR(e, MF_EIO, "cannot sync %s: %s", tmp, strerror(err));
+    *fid = H5Fcreate(final, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    if (*fid < 0)
+        return MF_ERR(e, MF_ENOMEM, "HDF5: cannot create the in-memory image of %s", final);
+    return MF_OK;
+}
+
+void h5_abandon(hid_t fid, const char *tmp)
+{
+    if (fid >= 0)
+        H5Fclose(fid);
+    unlink(tmp); /* nothing is on disk before h5_commit(); remove a stale one all the same */
+}
+
+/* Write n bytes to tmp, fsync, rename to final, fsync the folder; on failure remove tmp. */
+static mf_status write_atomic(const char *tmp, const char *final, const void *buf, size_t n, mf_err *e)
+{
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0)
+        return MF_ERR(e, MF_EIO, "cannot write %s: cannot create %s: %s", final, tmp, strerror(errno));
+    const char *p = buf;
+    int err = 0;
+    while (n > 0 && !err) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            err = w < 0 ? errno : ENOSPC;
+        else
+            p += w, n -= (size_t)w;
     }
-    if (rename(tmp, final)) {
-        int err = errno;
+    if (!err && fsync(fd))
+        err = errno;
+    if (close(fd) && !err)
+        err = errno;
+    if (!err && rename(tmp, final))
+        err = errno;
+    if (err) {
         unlink(tmp);
-        return MF_ERR(e, MF_EIO, "cannot rename %s to %s: %s", tmp, final, strerror(err));
+        return MF_ERR(e, MF_EIO, "cannot write %s: %s%s", final, strerror(err),
+                      err == ENOSPC || err == EFBIG ? " (disk full or file-size limit)" : "");
     }
     char dir[1024];
     snprintf(dir, sizeof dir, "%s", final);
@@ -67,6 +90,21 @@ mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e)
         snprintf(dir, sizeof dir, ".");
     fsync_path(dir, 1); /* best effort: some file systems refuse directory fsync */
     return MF_OK;
+}
+
+mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e)
+{
+    ssize_t size = H5Fflush(fid, H5F_SCOPE_GLOBAL) < 0 ? -1 : H5Fget_file_image(fid, NULL, 0);
+    void *img = size > 0 ? malloc((size_t)size) : NULL;
+    if (!img || H5Fget_file_image(fid, img, (size_t)size) != size) {
+        free(img);
+        H5Fclose(fid);
+        return MF_ERR(e, MF_ENOMEM, "out of memory building %s (%zd bytes)", final, size);
+    }
+    H5Fclose(fid);
+    mf_status st = write_atomic(tmp, final, img, (size_t)size, e);
+    free(img);
+    return st;
 }
 
 mf_status h5_open_ro(const char *path, hid_t *fid, mf_err *e)

@@ -1,9 +1,10 @@
 /* h5.h - thin HDF5 helpers with mf_err reporting, and atomic file commit.
  *
  * Built on HDF5's high-level Lite API (H5LT).  Every dataset written through h5_put_*
- * carries a "units" attribute.  Files are written under a temporary name and committed with
- * h5_commit() (fsync, rename, fsync of the folder), so a failure never leaves a half-written
- * file under the final name and never damages the previous one.
+ * carries a "units" attribute.  A file is built in memory (h5_create_tmp) and committed with
+ * h5_commit(): written under a temporary name, fsync'd, renamed, the folder fsync'd.  A
+ * failure (disk full, file-size limit) never leaves a half-written file under the final name
+ * and never damages the previous one.
  */
 #ifndef MF_H5_H
 #define MF_H5_H
@@ -15,9 +16,11 @@
 
 void h5_quiet(void); /* turn off HDF5's own error printing (we report through mf_err) */
 
-/* Create tmp file for final path: "<final>.tmp<pid>"; tmp receives the name. */
+/* Start the in-memory image of the file for final path; tmp receives the temporary name
+ * ("<final>.tmp<pid>") that h5_commit() writes before renaming. */
 mf_status h5_create_tmp(const char *final, char *tmp, size_t ntmp, hid_t *fid, mf_err *e);
-/* Close fid, fsync tmp, rename to final, fsync its folder.  On failure tmp is removed. */
+/* Write the image to tmp, fsync, rename to final, fsync its folder; fid is closed in all
+ * cases.  On failure tmp is removed and final untouched (MF_EIO, or MF_ENOMEM). */
 mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e);
 /* Close and remove a tmp file after a failure (ignores errors). */
 void h5_abandon(hid_t fid, const char *tmp);

@@ -1,8 +1,10 @@
-/* run.c - the solver's time loop: steps, probes, snapshots, progress and the run summary.
- * See run.h. */
+/* run.c - the solver's time loop: steps, probes, snapshots, checkpoints, progress and the
+ * run summary; --resume.  See run.h and ckpt.h (when a checkpoint is taken, what it holds). */
 #define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "run.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
@@ -14,6 +16,7 @@
 #include <unistd.h>
 
 #include "case.h"
+#include "ckpt.h"
 #include "model.h"
 #include "motion.h"
 #include "mps.h"
@@ -28,6 +31,14 @@ typedef struct run_stats {
     int ppe_max, warnings, ppe_warn;
     double wall0, last_warn;
 } run_stats;
+
+/* What run_fluid needs beyond the model and the case. */
+typedef struct run_ctx {
+    ckpt_ident id;              /* written into every checkpoint */
+    const char *spec_text;      /* the run's resolved spec */
+    const ckpt_data *from;      /* resume from this checkpoint; NULL: start at t = 0 */
+    run_report *rep;
+} run_ctx;
 
 static double now(void)
 {
@@ -110,7 +121,28 @@ static double next_dt(const mf_case *c, const mps_step_stats *last, double t)
     return dt;
 }
 
-static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *c, mf_err *e)
+static const char *signame(int sig)
+{
+    return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+/* Write the checkpoint of the loop state at a step boundary, then probes.h5 from the same
+ * history (so both always agree). */
+static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, const mps_sys *s, const runio_probes *pr,
+                            const run_stats *rs, const mps_step_stats *last, double t, long step, int snap,
+                            double next_out, double next_snap, mf_err *e)
+{
+    ckpt_state k = {.t = t, .next_out = next_out, .next_snap = next_snap, .step = step, .snap = snap, .last = *last,
+                    .steps = rs->steps, .rebuilds = rs->rebuilds, .ppe_sum = rs->ppe_sum, .dt_min = rs->dt_min,
+                    .dt_max = rs->dt_max, .ppe_max = rs->ppe_max, .warnings = rs->warnings, .ppe_warn = rs->ppe_warn};
+    char path[CKPT_PATH_MAX + 64];
+    MF_CHECK(e, ckpt_write(o->rundir, c->ckpt_keep, &x->id, &k, s, pr, x->spec_text, path, sizeof path, e));
+    snprintf(x->rep->ckpt, sizeof x->rep->ckpt, "%s", path);
+    MF_CHECK(e, runio_write_probes(o->rundir, pr, e));
+    return MF_OK;
+}
+
+static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *c, run_ctx *x, mf_err *e)
 {
     motion mo;
     mps_sys s;
@@ -137,7 +169,22 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     int snap = 0;
     double next_out = 0, next_snap = 0;
     const double eps = 1e-9 * c->dt;
-    mps_place_walls(&s, &mo, 0);
+    long last_ckpt_step = -1;
+    if (!st && x->from) { /* continue at the step boundary of the checkpoint */
+        const ckpt_state *k = &x->from->st;
+        st = ckpt_restore(x->from, &s, &pr, e);
+        t = k->t, step = (long)k->step, snap = k->snap, next_out = k->next_out, next_snap = k->next_snap;
+        last = k->last;
+        rs.steps = (long)k->steps, rs.rebuilds = (long)k->rebuilds, rs.ppe_sum = (long)k->ppe_sum;
+        rs.dt_min = k->dt_min, rs.dt_max = k->dt_max;
+        rs.ppe_max = k->ppe_max, rs.warnings = k->warnings, rs.ppe_warn = k->ppe_warn;
+        last_ckpt_step = step;
+        if (!st) /* the history of the checkpoint replaces whatever was written after it */
+            st = runio_write_probes(o->rundir, &pr, e);
+    } else
+        mps_place_walls(&s, &mo, 0);
+    const long step0 = step;
+    double last_ckpt_wall = now();
     int tty = isatty(2);
     while (!st) {
         if (t >= next_out - eps) {
@@ -155,6 +202,22 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         }
         if (st || t >= c->t_end - eps)
             break;
+        /* the step boundary: outputs for t written, the step from t not taken (ckpt.h) */
+        int sig = o->stop ? (int)*o->stop : 0;
+        int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
+                  (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
+        if ((due || sig) && step != last_ckpt_step) {
+            st = checkpoint(o, c, x, &s, &pr, &rs, &last, t, step, snap, next_out, next_snap, e);
+            if (st)
+                break;
+            last_ckpt_step = step;
+            last_ckpt_wall = now();
+        }
+        if (sig) {
+            st = MF_ERR(e, MF_EINTR, "stopped by %s after step %ld (t = %.6g s); checkpoint %s", signame(sig), step, t,
+                        x->rep->ckpt);
+            break;
+        }
         double dt = next_dt(c, &last, t);
         st = mps_step(&s, &mo, t, dt, &last, e);
         if (st) {
@@ -186,7 +249,8 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         }
         double w = now();
         if (!o->quiet && (w - last_print > (tty ? 0.5 : 10) || t >= c->t_end - eps)) {
-            double rate = step / (w - tstart_wall), eta = (c->t_end - t) / (t / (w - tstart_wall));
+            double rate = (step - step0) / (w - tstart_wall),
+                   eta = (c->t_end - t) / ((t - (x->from ? x->from->st.t : 0)) / (w - tstart_wall));
             char es[32];
             fmt_eta(eta, es, sizeof es);
             fprintf(stderr, "%st = %.4f / %.4f s  step %ld  %.1f steps/s  dt %.3g s  PPE %d it  ETA %s%s", tty ? "\r" : "",
@@ -201,7 +265,8 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     mf_err_clear(&e2);
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
     if (!st2)
-        st2 = write_summary(o->rundir, st ? "failed" : "ok", &rs, t, s.np, m->nfluid, s.nescaped, &e2);
+        st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, s.np, m->nfluid,
+                            s.nescaped, &e2);
     if (!st && st2)
         *e = e2, st = st2;
     if (!o->quiet && !st) {
@@ -210,7 +275,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                 "mpsfem-solver: done: %ld steps to t = %.6g s in %.1f s; dt %.3g..%.3g s; PPE %.1f it mean, %d max; "
                 "%.3g particle-steps/s; %d escaped; %d warnings\n",
                 rs.steps, t, wall, rs.steps ? rs.dt_min : 0, rs.dt_max, rs.steps ? (double)rs.ppe_sum / rs.steps : 0,
-                rs.ppe_max, wall > 0 ? s.np * (double)rs.steps / wall : 0, s.nescaped, rs.warnings);
+                rs.ppe_max, wall > 0 ? s.np * (double)(rs.steps - step0) / wall : 0, s.nescaped, rs.warnings);
     }
     free(val);
     runio_probes_release(&pr);
@@ -336,6 +401,11 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         }
         if (st || t >= c->t_end - eps)
             break;
+        if (o->stop && *o->stop) {
+            st = MF_ERR(e, MF_EINTR, "stopped by %s after step %ld (t = %.6g s); structure-only scenes write no "
+                                     "checkpoints yet: run again from the start", signame((int)*o->stop), step, t);
+            break;
+        }
         for (int k = 0; !st && k < ns; k++)
             st = plate_step(pl[k], NULL, pn[k], e);
         step++;
@@ -354,7 +424,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     mf_err_clear(&e2);
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
     if (!st2)
-        st2 = write_summary(o->rundir, st ? "failed" : "ok", &rs, t, 0, 0, 0, &e2);
+        st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, 0, 0, 0, &e2);
     if (!st && st2)
         *e = e2, st = st2;
     if (!st && !o->quiet) {
@@ -391,42 +461,212 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     return st;
 }
 
-mf_status run_solver(const run_opts *o, mf_err *e)
+/* Read a whole text file (malloc'd, NUL-terminated); NULL with errno on failure. */
+static char *read_text(const char *path)
 {
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t n = 0, cap = 4096;
+    char *buf = malloc(cap);
+    while (buf) {
+        n += fread(buf + n, 1, cap - 1 - n, f);
+        if (n < cap - 1)
+            break;
+        char *b = realloc(buf, cap *= 2);
+        if (!b)
+            free(buf);
+        buf = b;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!buf || bad) {
+        free(buf);
+        errno = bad ? EIO : ENOMEM;
+        return NULL;
+    }
+    buf[n] = '\0';
+    return buf;
+}
+
+/* The newest checkpoint of rundir that reads back and verifies.  Unusable newer ones are
+ * reported by name and renamed to *.corrupt (kept for inspection, out of the rotation). */
+static mf_status find_checkpoint(const char *rundir, ckpt_data *d, char *path, size_t npath, mf_err *e)
+{
+    int n;
+    long long *steps;
+    MF_CHECK(e, ckpt_list(rundir, &n, &steps, e));
+    if (n == 0)
+        return MF_ERR(e, MF_EINPUT, "%s/ckpt holds no checkpoint: nothing to resume (start the run with -o %s)", rundir,
+                      rundir);
+    int nbad = 0;
+    mf_status st = MF_EIO;
+    for (int i = 0; i < n && st; i++) {
+        ckpt_path(path, npath, rundir, steps[i]);
+        mf_err e1;
+        mf_err_clear(&e1);
+        st = ckpt_read(path, d, &e1);
+        if (st == MF_ENOMEM) {
+            *e = e1;
+            break;
+        }
+        if (st) {
+            char bad[sizeof ((run_report *)0)->ckpt + 16];
+            snprintf(bad, sizeof bad, "%s.corrupt", path);
+            int moved = !rename(path, bad);
+            fprintf(stderr, "mpsfem-solver: warning: checkpoint %s is unusable: %s; %s%s\n", path, e1.msg,
+                    moved ? "renamed to *.corrupt; " : "", i + 1 < n ? "trying the previous one" : "no older one");
+            nbad++;
+        }
+    }
+    free(steps);
+    if (st == MF_EIO)
+        return MF_ERR(e, MF_EIO, "no valid checkpoint in %s/ckpt (%d unusable)", rundir, nbad);
+    return st ? mf_err_frame(e, __FILE__, __LINE__, __func__) : MF_OK;
+}
+
+/* Delete the temporary files ("NAME.tmpPID") of writes that a kill interrupted, in dir. */
+static void remove_tmp_files(const char *dir)
+{
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return;
+    char path[CKPT_PATH_MAX + 300];
+    struct dirent *de;
+    while ((de = readdir(dp)))
+        if (strstr(de->d_name, ".h5.tmp") || strstr(de->d_name, ".txt.tmp")) {
+            snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
+            unlink(path);
+        }
+    closedir(dp);
+}
+
+/* Delete the snapshots the resumed run writes again (index >= snap) and leftover temporary
+ * files of the interrupted run. */
+static mf_status trim_snapshots(const char *rundir, int snap, mf_err *e)
+{
+    char dir[CKPT_PATH_MAX];
+    remove_tmp_files(rundir);
+    snprintf(dir, sizeof dir, "%s/snap", rundir);
+    if (access(dir, F_OK))
+        return MF_OK;
+    remove_tmp_files(dir);
+    int n;
+    char **paths;
+    MF_CHECK(e, runio_list_snapshots(rundir, &n, &paths, e));
+    mf_status st = MF_OK;
+    for (int i = 0; i < n && !st; i++)
+        if (runio_snapshot_index(paths[i]) >= snap && unlink(paths[i]))
+            st = MF_ERR(e, MF_EIO, "cannot delete %s (written after the checkpoint): %s", paths[i], strerror(errno));
+    runio_paths_free(n, &paths);
+    return st;
+}
+
+mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
+{
+    run_report rep_local;
+    run_report *rep = rep_ ? rep_ : &rep_local;
+    rep->ckpt[0] = '\0';
     if (o->threads > 0)
         omp_set_num_threads(o->threads);
+    run_ctx x = {.rep = rep};
+    ckpt_data d = {0};
+    char model_abs[CKPT_PATH_MAX], *resolved = NULL, *prev = NULL;
+    const char *model = o->model;
     mf_model m;
-    MF_CHECK(e, model_read(&m, o->model, e));
+    memset(&m, 0, sizeof m);
     spec s = {0};
     mf_case c;
     memset(&c, 0, sizeof c);
-    mf_status st = case_load(&c, &s, o->model, m.spec_text, o->nset, o->sets, 1, e);
+    mf_status st = MF_OK;
+    if (o->resume) {
+        for (int i = 0; i < o->nset; i++)
+            if (!ckpt_resume_key_ok(o->sets[i]))
+                return MF_ERR(e, MF_EINPUT,
+                              "--set %s: on --resume only time.end, time.checkpoint_steps, time.checkpoint_seconds "
+                              "and time.checkpoint_keep may change (other keys change the trajectory)",
+                              o->sets[i]);
+        MF_CHECK(e, find_checkpoint(o->rundir, &d, rep->ckpt, sizeof rep->ckpt, e));
+        model = d.id.model;
+        if ((st = model_read(&m, model, e))) {
+            char msg[MF_ERR_MSG];
+            snprintf(msg, sizeof msg, "%s", e->msg);
+            st = MF_ERR(e, st, "cannot reopen the model of checkpoint %s: %s", rep->ckpt, msg);
+            goto done;
+        }
+        if (m.hash != d.id.model_hash) {
+            st = MF_ERR(e, MF_EINPUT,
+                        "checkpoint %s belongs to model %s (hash %016llx), not to the file now there (hash %016llx): "
+                        "the model was rebuilt or replaced",
+                        rep->ckpt, model, d.id.model_hash, m.hash);
+            goto done;
+        }
+        char sp[CKPT_PATH_MAX + 16];
+        snprintf(sp, sizeof sp, "%s/spec.txt", o->rundir);
+        if (!(prev = read_text(sp))) {
+            st = MF_ERR(e, MF_EINPUT, "cannot read %s (the run's resolved spec): %s", sp, strerror(errno));
+            goto done;
+        }
+        if (ckpt_spec_hash(prev) != d.id.spec_hash) {
+            st = MF_ERR(e, MF_EINPUT,
+                        "checkpoint %s belongs to another run (case %s, model %s, spec hash %016llx), not to %s "
+                        "(spec hash %016llx)",
+                        rep->ckpt, d.id.case_name, model, d.id.spec_hash, o->rundir, ckpt_spec_hash(prev));
+            goto done;
+        }
+        st = case_load(&c, &s, model, prev, o->nset, o->sets, 1, e);
+    } else {
+        MF_CHECK(e, model_read(&m, o->model, e));
+        st = case_load(&c, &s, o->model, m.spec_text, o->nset, o->sets, 1, e);
+    }
     if (st) {
         spec_print_errors(&s, "mpsfem-solver");
         goto done;
     }
-    if (mkdir(o->rundir, 0777) && errno != EEXIST) {
+    if (!o->resume && mkdir(o->rundir, 0777) && errno != EEXIST) {
         st = MF_ERR(e, MF_EIO, "cannot create run directory %s: %s", o->rundir, strerror(errno));
         goto done;
     }
-    char *resolved = spec_resolved_text(&s);
+    resolved = spec_resolved_text(&s);
     if (!resolved) {
         st = MF_ERR(e, MF_ENOMEM, "out of memory");
         goto done;
     }
+    if (o->resume && ckpt_spec_hash(resolved) != d.id.spec_hash) { /* a backstop for ckpt_resume_key_ok */
+        st = MF_ERR(e, MF_EINPUT, "the --set overrides change the spec of the run in %s: refused on --resume", o->rundir);
+        goto done;
+    }
     st = write_text(o->rundir, "spec.txt", resolved, e);
-    free(resolved);
     if (st)
         goto done;
     if (m.nstruct > 0 && m.nfluid > 0) {
         st = MF_ERR(e, MF_EINPUT,
                     "%s has elastic structures and fluid: fluid-structure coupling is not implemented yet "
                     "(run the rigid case, or a structure-only scene)",
-                    o->model);
+                    model);
         goto done;
     }
-    st = m.nfluid == 0 ? run_structures(o, &m, &c, e) : run_fluid(o, &m, &c, e);
+    if (o->resume) {
+        x.id = d.id;
+        x.from = &d;
+        ckpt_clear_tmp(o->rundir);
+        if ((st = trim_snapshots(o->rundir, d.st.snap, e)))
+            goto done;
+    } else {
+        ckpt_clear(o->rundir); /* a fresh run: the checkpoints of an earlier run here are void */
+        snprintf(x.id.case_name, sizeof x.id.case_name, "%s", c.name);
+        if (!realpath(o->model, model_abs))
+            snprintf(model_abs, sizeof model_abs, "%s", o->model);
+        snprintf(x.id.model, sizeof x.id.model, "%s", model_abs);
+        x.id.model_hash = m.hash;
+        x.id.spec_hash = ckpt_spec_hash(resolved);
+    }
+    x.spec_text = resolved;
+    st = m.nfluid == 0 ? run_structures(o, &m, &c, e) : run_fluid(o, &m, &c, &x, e);
 done:
+    free(resolved);
+    free(prev);
+    ckpt_data_release(&d);
     spec_release(&s);
     case_release(&c);
     model_release(&m);

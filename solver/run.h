@@ -7,20 +7,33 @@
  *                      ppe_iter_mean, ppe_iter_max, particles, fluid_particles,
  *                      particle_steps_per_s, fluid_particle_steps_per_s, escaped, warnings,
  *                      neighbour_rebuilds
+ * RUNDIR/ckpt/         checkpoints ckpt_NNNNNNNNN.h5 (solver/ckpt.h); --resume RUNDIR continues
+ *                      from the newest valid one
  */
 #ifndef MF_RUN_H
 #define MF_RUN_H
+
+#include <signal.h>
 
 #include "err.h"
 
 typedef struct run_opts {
     const char *model, *rundir;
+    int resume;    /* 1: continue the run in rundir from its newest valid checkpoint (model = NULL:
+                    * the model is the one the checkpoint names) */
     int threads;   /* 0: OpenMP default */
     int quiet;     /* no progress lines */
     int nset;
-    char **sets;   /* run-time --set overrides */
+    char **sets;   /* run-time --set overrides (on resume only time.end, time.checkpoint_*) */
+    volatile sig_atomic_t *stop; /* optional: set non-zero (the signal number) by a signal handler;
+                                  * the run finishes the step, checkpoints and returns MF_EINTR */
 } run_opts;
 
-mf_status run_solver(const run_opts *o, mf_err *e);
+typedef struct run_report {
+    char ckpt[4200]; /* the last good checkpoint ("" when none): written or resumed from */
+} run_report;
+
+/* r may be NULL. */
+mf_status run_solver(const run_opts *o, run_report *r, mf_err *e);
 
 #endif

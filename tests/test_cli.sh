@@ -67,3 +67,13 @@ done
 # the generated key reference in cases/README.md is current
 sh scripts/gen_docs.sh --print >"$TMP/readme" && cmp -s "$TMP/readme" cases/README.md \
     && ok "cases/README.md key reference is current" || ko "cases/README.md key reference is current" "run make docs"
+
+# a full disk while writing outputs (a file-size limit below one snapshot stands in for it):
+# exit 3, one clear error line, no crash, no partial or temporary file left
+$BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
+prlimit --fsize=50000 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/full" --quiet --set time.end=0.05 \
+    --set time.snapshot_interval=0.01 --set time.checkpoint_steps=0 2>"$TMP/full.err"; rc=$?
+[ $rc -eq 3 ] && grep -q "^mpsfem-solver: error: cannot write .*snap_000000.h5: .*(disk full or file-size limit)" "$TMP/full.err" \
+    && ok "full disk while writing a snapshot: exit 3, clear error" || ko "full disk while writing a snapshot" "rc $rc: $(cat "$TMP/full.err")"
+left=$(ls "$TMP/full/snap" 2>/dev/null | wc -l)
+[ "$left" -eq 0 ] && [ -s "$TMP/full/spec.txt" ] && ok "no partial snapshot or temporary left" || ko "no partial snapshot or temporary left" "$(ls "$TMP/full/snap")"

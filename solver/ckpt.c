@@ -1,0 +1,611 @@
+/* ckpt.c - solver checkpoints: atomic HDF5 write with Fletcher32 and a whole-record hash,
+ * listing, pruning, verified read and restore.  See ckpt.h. */
+#define _POSIX_C_SOURCE 200809L
+#include "ckpt.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <hdf5_hl.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "h5.h"
+#include "model.h"
+#include "spec.h"
+
+/* ---- identity ------------------------------------------------------------------------- */
+
+static const char *const RESUME_KEYS[] = {"end", "checkpoint_steps", "checkpoint_seconds", "checkpoint_keep"};
+
+static int resume_key(const char *key, size_t len)
+{
+    for (size_t k = 0; k < sizeof RESUME_KEYS / sizeof *RESUME_KEYS; k++)
+        if (strlen(RESUME_KEYS[k]) == len && !strncmp(key, RESUME_KEYS[k], len))
+            return 1;
+    return 0;
+}
+
+unsigned long long ckpt_spec_hash(const char *text)
+{
+    unsigned long long h = 0xcbf29ce484222325ULL;
+    int in_time = 0;
+    for (const char *l = text; l && *l;) {
+        const char *end = strchr(l, '\n');
+        size_t len = end ? (size_t)(end - l) : strlen(l);
+        const char *a = l;
+        while (a < l + len && (*a == ' ' || *a == '\t'))
+            a++;
+        int skip = a == l + len || *a == '#';
+        if (!skip && *a == '[')
+            in_time = !strncmp(a, "[time]", 6) || !strncmp(a, "[time ", 6);
+        else if (!skip && in_time) {
+            const char *k = a;
+            while (k < l + len && *k != ' ' && *k != '=' && *k != '\t')
+                k++;
+            skip = resume_key(a, (size_t)(k - a));
+        }
+        if (!skip) {
+            for (size_t i = 0; i < len; i++) {
+                h ^= (unsigned char)l[i];
+                h *= 0x100000001b3ULL;
+            }
+            h ^= '\n';
+            h *= 0x100000001b3ULL;
+        }
+        l = end ? end + 1 : l + len;
+    }
+    return h;
+}
+
+int ckpt_resume_key_ok(const char *a)
+{
+    if (strncmp(a, "time.", 5))
+        return 0;
+    const char *k = a + 5, *eq = strchr(k, '=');
+    if (!eq)
+        return 0;
+    while (eq > k && eq[-1] == ' ')
+        eq--;
+    return resume_key(k, (size_t)(eq - k));
+}
+
+/* ---- record hash: 64-bit, word-wise FNV-style, over every value in a fixed order ------ */
+
+static uint64_t mix(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    uint64_t len = n;
+    for (int i = 0; i < 8; i++) {
+        h ^= (len >> (8 * i)) & 0xff;
+        h *= 0x100000001b3ULL;
+    }
+    while (n >= 8) {
+        uint64_t w;
+        memcpy(&w, b, 8);
+        h ^= w;
+        h *= 0x100000001b3ULL;
+        h ^= h >> 29;
+        b += 8;
+        n -= 8;
+    }
+    while (n--) {
+        h ^= *b++;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+typedef struct rec {               /* the values of a checkpoint, in hash order */
+    const ckpt_ident *id;
+    const ckpt_state *st;
+    int dim, np, nescaped, nprobe, nsamples;
+    const double *x, *v, *p, *X0, *xb;
+    const signed char *type;
+    const unsigned char *need;
+    const int *pid, *sid;
+    const double *time, *val;
+    const char *spec;
+} rec;
+
+static uint64_t rec_hash(const rec *r)
+{
+    uint64_t h = 0xcbf29ce484222325ULL;
+    const ckpt_state *s = r->st;
+    size_t np = (size_t)r->np;
+    h = mix(h, r->id->case_name, strlen(r->id->case_name));
+    h = mix(h, r->id->model, strlen(r->id->model));
+    h = mix(h, &r->id->model_hash, sizeof r->id->model_hash);
+    h = mix(h, &r->id->spec_hash, sizeof r->id->spec_hash);
+    int ints[] = {r->dim, r->np, r->nescaped, r->nprobe, r->nsamples, s->snap, s->ppe_max, s->warnings, s->ppe_warn,
+                  s->last.ppe_iter, s->last.nunknown, s->last.nsurface, s->last.rebuilt, s->last.escaped_now};
+    long long ll[] = {s->step, s->steps, s->rebuilds, s->ppe_sum};
+    double d[] = {s->t, s->next_out, s->next_snap, s->dt_min, s->dt_max, s->last.ppe_relres, s->last.vmax, s->last.amax};
+    h = mix(h, ints, sizeof ints);
+    h = mix(h, ll, sizeof ll);
+    h = mix(h, d, sizeof d);
+    h = mix(h, r->x, 3 * np * sizeof *r->x);
+    h = mix(h, r->v, 3 * np * sizeof *r->v);
+    h = mix(h, r->p, np * sizeof *r->p);
+    h = mix(h, r->X0, 3 * np * sizeof *r->X0);
+    h = mix(h, r->xb, 3 * np * sizeof *r->xb);
+    h = mix(h, r->type, np);
+    h = mix(h, r->need, np);
+    h = mix(h, r->pid, np * sizeof *r->pid);
+    h = mix(h, r->sid, np * sizeof *r->sid);
+    h = mix(h, r->time, (size_t)r->nsamples * sizeof *r->time);
+    h = mix(h, r->val, (size_t)r->nsamples * (size_t)r->nprobe * sizeof *r->val);
+    h = mix(h, r->spec, strlen(r->spec));
+    return h;
+}
+
+/* ---- file names ------------------------------------------------------------------------ */
+
+int ckpt_path(char *buf, size_t n, const char *rundir, long long step)
+{
+    return snprintf(buf, n, "%s/ckpt/ckpt_%09lld.h5", rundir, step);
+}
+
+/* Step of a checkpoint file name (ckpt_<digits>.h5), -1 when it is not one. */
+static long long name_step(const char *name)
+{
+    if (strncmp(name, "ckpt_", 5))
+        return -1;
+    const char *c = name + 5;
+    long long s = 0;
+    int nd = 0;
+    for (; *c >= '0' && *c <= '9' && nd < 18; c++, nd++)
+        s = 10 * s + (*c - '0');
+    return nd > 0 && !strcmp(c, ".h5") ? s : -1;
+}
+
+static int by_step_desc(const void *a, const void *b)
+{
+    long long x = *(const long long *)a, y = *(const long long *)b;
+    return x < y ? 1 : x > y ? -1 : 0;
+}
+
+mf_status ckpt_list(const char *rundir, int *n, long long **steps, mf_err *e)
+{
+    *n = 0;
+    *steps = NULL;
+    char dir[CKPT_PATH_MAX];
+    snprintf(dir, sizeof dir, "%s/ckpt", rundir);
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return errno == ENOENT || errno == ENOTDIR ? MF_OK
+                                                   : MF_ERR(e, MF_EIO, "cannot read %s: %s", dir, strerror(errno));
+    int cap = 0;
+    struct dirent *de;
+    while ((de = readdir(dp))) {
+        long long s = name_step(de->d_name);
+        if (s < 0)
+            continue;
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            long long *t = realloc(*steps, (size_t)cap * sizeof *t);
+            if (!t) {
+                closedir(dp);
+                free(*steps);
+                *steps = NULL;
+                *n = 0;
+                return MF_ERR(e, MF_ENOMEM, "out of memory listing %s", dir);
+            }
+            *steps = t;
+        }
+        (*steps)[(*n)++] = s;
+    }
+    closedir(dp);
+    if (*n)
+        qsort(*steps, (size_t)*n, sizeof **steps, by_step_desc);
+    return MF_OK;
+}
+
+static void remove_matching(const char *rundir, int tmp_only)
+{
+    char dir[CKPT_PATH_MAX], path[CKPT_PATH_MAX + 300];
+    snprintf(dir, sizeof dir, "%s/ckpt", rundir);
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return;
+    struct dirent *de;
+    while ((de = readdir(dp)))
+        if (!strncmp(de->d_name, "ckpt_", 5) && (!tmp_only || strstr(de->d_name, ".h5.tmp"))) {
+            snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
+            unlink(path);
+        }
+    closedir(dp);
+}
+
+void ckpt_clear(const char *rundir)
+{
+    remove_matching(rundir, 0);
+}
+
+void ckpt_clear_tmp(const char *rundir)
+{
+    remove_matching(rundir, 1);
+}
+
+/* Keep the newest `keep` checkpoints. */
+static void prune(const char *rundir, int keep)
+{
+    int n;
+    long long *steps;
+    mf_err e;
+    mf_err_clear(&e);
+    if (ckpt_list(rundir, &n, &steps, &e))
+        return;
+    char path[CKPT_PATH_MAX + 64];
+    for (int i = keep; i < n; i++) {
+        ckpt_path(path, sizeof path, rundir, steps[i]);
+        unlink(path);
+    }
+    free(steps);
+}
+
+/* ---- datasets: chunked, Fletcher32 ------------------------------------------------------ */
+
+/* A dataset [n] (rank 1) or [n][m] (rank 2, m may be 0); chunks of about 1 MiB. */
+static mf_status put_r(hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m, int rank,
+                       const void *data, const char *units, mf_err *e)
+{
+    hsize_t dims[2] = {n, m};
+    hid_t sp = H5Screate_simple(rank, dims, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE), ds = -1;
+    mf_status st = sp < 0 || dcpl < 0 ? MF_ERR(e, MF_EIO, "HDF5: cannot make the dataspace of %s", name) : MF_OK;
+    if (!st && n * (rank == 2 ? m : 1) > 0) {
+        size_t row = esize * (rank == 2 ? m : 1);
+        hsize_t rows = (hsize_t)((1u << 20) / row);
+        rows = rows < 1 ? 1 : rows > n ? n : rows;
+        hsize_t chunk[2] = {rows, m};
+        if (H5Pset_chunk(dcpl, rank, chunk) < 0 || H5Pset_fletcher32(dcpl) < 0)
+            st = MF_ERR(e, MF_EIO, "HDF5: cannot set chunking and Fletcher32 on %s", name);
+    }
+    if (!st && (ds = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot create dataset %s (disk full?)", name);
+    if (!st && n * (rank == 2 ? m : 1) > 0 && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot write dataset %s (%zu values; disk full?)", name, n * (rank == 2 ? m : 1));
+    if (ds >= 0)
+        H5Dclose(ds);
+    if (!st && units && H5LTset_attribute_string(loc, name, "units", units) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot write the units of %s", name);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
+}
+
+static mf_status put(hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m, const void *data,
+                     const char *units, mf_err *e)
+{
+    return put_r(loc, name, type, esize, n, m, m ? 2 : 1, data, units, e);
+}
+
+static mf_status get_r(hid_t loc, const char *name, hid_t type, size_t n, size_t m, int want_rank, void *data,
+                       mf_err *e)
+{
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    if (ds < 0)
+        return MF_ERR(e, MF_EIO, "missing dataset %s", name);
+    hid_t sp = H5Dget_space(ds);
+    int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+    hsize_t dims[2] = {0, 0};
+    mf_status st = MF_OK;
+    if (rank != want_rank || H5Sget_simple_extent_dims(sp, dims, NULL) < 0 || dims[0] != n ||
+        (rank == 2 && dims[1] != m))
+        st = MF_ERR(e, MF_EIO, "dataset %s has the wrong shape (expected %zu x %zu)", name, n, rank == 2 ? m : 1);
+    else if (n * (rank == 2 ? m : 1) > 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot read dataset %s (Fletcher32 checksum mismatch or truncated data)", name);
+    if (sp >= 0)
+        H5Sclose(sp);
+    H5Dclose(ds);
+    return st;
+}
+
+static mf_status get(hid_t loc, const char *name, hid_t type, size_t n, size_t m, void *data, mf_err *e)
+{
+    return get_r(loc, name, type, n, m, m ? 2 : 1, data, e);
+}
+
+/* ---- attributes -------------------------------------------------------------------------- */
+
+static mf_status put_ll(hid_t loc, const char *obj, const char *name, long long v, mf_err *e)
+{
+    if (H5LTset_attribute_long_long(loc, obj, name, &v, 1) < 0)
+        return MF_ERR(e, MF_EIO, "cannot write attribute %s of %s", name, obj);
+    return MF_OK;
+}
+
+static mf_status get_ll(hid_t loc, const char *obj, const char *name, long long *v, mf_err *e)
+{
+    hsize_t dims[1] = {0};
+    H5T_class_t cls;
+    size_t sz;
+    int rank;
+    if (H5LTget_attribute_ndims(loc, obj, name, &rank) < 0 || rank > 1 ||
+        H5LTget_attribute_info(loc, obj, name, dims, &cls, &sz) < 0 || (rank && dims[0] != 1) ||
+        H5LTget_attribute_long_long(loc, obj, name, v) < 0)
+        return MF_ERR(e, MF_EIO, "missing attribute %s of %s", name, obj);
+    return MF_OK;
+}
+
+static mf_status put_hex(hid_t loc, const char *name, unsigned long long v, mf_err *e)
+{
+    char buf[32];
+    snprintf(buf, sizeof buf, "%016llx", v);
+    return h5_attr_put_string(loc, ".", name, buf, e);
+}
+
+static mf_status get_hex(hid_t loc, const char *name, unsigned long long *v, mf_err *e)
+{
+    char buf[32], *end;
+    MF_CHECK(e, h5_attr_get_string(loc, ".", name, buf, sizeof buf, e));
+    errno = 0;
+    *v = strtoull(buf, &end, 16);
+    if (errno || *end || end == buf)
+        return MF_ERR(e, MF_EIO, "attribute %s is not a hex hash: '%s'", name, buf);
+    return MF_OK;
+}
+
+/* The scalars of /state in one table, so that writer and reader cannot drift apart. */
+typedef struct field {
+    const char *name;
+    char kind; /* 'd' double, 'i' int, 'l' long long */
+    size_t off;
+} field;
+
+#define F(k, n, m) {n, k, offsetof(ckpt_state, m)}
+static const field FIELDS[] = {
+    F('d', "t", t),
+    F('d', "next_out", next_out),
+    F('d', "next_snap", next_snap),
+    F('l', "step", step),
+    F('i', "snap", snap),
+    F('l', "steps", steps),
+    F('l', "rebuilds", rebuilds),
+    F('l', "ppe_sum", ppe_sum),
+    F('d', "dt_min", dt_min),
+    F('d', "dt_max", dt_max),
+    F('i', "ppe_max", ppe_max),
+    F('i', "warnings", warnings),
+    F('i', "ppe_warn", ppe_warn),
+    F('i', "last_ppe_iter", last.ppe_iter),
+    F('d', "last_ppe_relres", last.ppe_relres),
+    F('i', "last_nunknown", last.nunknown),
+    F('i', "last_nsurface", last.nsurface),
+    F('i', "last_rebuilt", last.rebuilt),
+    F('i', "last_escaped_now", last.escaped_now),
+    F('d', "last_vmax", last.vmax),
+    F('d', "last_amax", last.amax),
+};
+#undef F
+
+/* ---- write ----------------------------------------------------------------------------- */
+
+static mf_status write_body(hid_t f, const rec *r, mf_err *e)
+{
+    int one = CKPT_SCHEMA_VERSION;
+    size_t np = (size_t)r->np;
+    MF_CHECK(e, h5_attr_put_string(f, ".", "schema", CKPT_SCHEMA, e));
+    MF_CHECK(e, h5_attr_put_int(f, ".", "schema_version", &one, 1, e));
+    MF_CHECK(e, h5_attr_put_string(f, ".", "mpsfem_version", MPSFEM_VERSION, e));
+    MF_CHECK(e, h5_attr_put_string(f, ".", "case", r->id->case_name, e));
+    MF_CHECK(e, h5_attr_put_string(f, ".", "model", r->id->model, e));
+    MF_CHECK(e, put_hex(f, "model_hash", r->id->model_hash, e));
+    MF_CHECK(e, put_hex(f, "spec_hash", r->id->spec_hash, e));
+    MF_CHECK(e, put_hex(f, "record_hash", rec_hash(r), e));
+    int sizes[] = {r->dim, r->np, r->nprobe, r->nsamples};
+    const char *snames[] = {"dim", "np", "nprobe", "nsamples"};
+    for (int k = 0; k < 4; k++)
+        MF_CHECK(e, h5_attr_put_int(f, ".", snames[k], &sizes[k], 1, e));
+    MF_CHECK(e, h5_put_string(f, "spec", r->spec, e));
+    hid_t g;
+    MF_CHECK(e, h5_group(f, "state", &g, e));
+    mf_status st = MF_OK;
+    for (size_t k = 0; !st && k < sizeof FIELDS / sizeof *FIELDS; k++) {
+        const char *p = (const char *)r->st + FIELDS[k].off;
+        if (FIELDS[k].kind == 'd')
+            st = h5_attr_put_double(f, "state", FIELDS[k].name, (const double *)p, 1, e);
+        else if (FIELDS[k].kind == 'i')
+            st = h5_attr_put_int(f, "state", FIELDS[k].name, (const int *)p, 1, e);
+        else
+            st = put_ll(f, "state", FIELDS[k].name, *(const long long *)p, e);
+    }
+    if (!st)
+        st = h5_attr_put_int(f, "state", "nescaped", &r->nescaped, 1, e);
+    H5Gclose(g);
+    MF_CHECK(e, st);
+    MF_CHECK(e, h5_group(f, "particles", &g, e));
+    st = put(g, "position", H5T_NATIVE_DOUBLE, 8, np, 3, r->x, "m", e);
+    if (!st)
+        st = put(g, "velocity", H5T_NATIVE_DOUBLE, 8, np, 3, r->v, "m/s", e);
+    if (!st)
+        st = put(g, "pressure", H5T_NATIVE_DOUBLE, 8, np, 0, r->p, "Pa", e);
+    if (!st)
+        st = put(g, "X0", H5T_NATIVE_DOUBLE, 8, np, 3, r->X0, "m", e);
+    if (!st)
+        st = put(g, "xb", H5T_NATIVE_DOUBLE, 8, np, 3, r->xb, "m", e);
+    if (!st)
+        st = put(g, "type", H5T_NATIVE_SCHAR, 1, np, 0, r->type, "-", e);
+    if (!st)
+        st = put(g, "need", H5T_NATIVE_UCHAR, 1, np, 0, r->need, "-", e);
+    if (!st)
+        st = put(g, "id", H5T_NATIVE_INT, sizeof(int), np, 0, r->pid, "-", e);
+    if (!st)
+        st = put(g, "sid", H5T_NATIVE_INT, sizeof(int), np, 0, r->sid, "-", e);
+    H5Gclose(g);
+    MF_CHECK(e, st);
+    MF_CHECK(e, h5_group(f, "probes", &g, e));
+    st = put(g, "time", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, 0, r->time, "s", e);
+    if (!st)
+        st = put_r(g, "values", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, (size_t)r->nprobe, 2, r->val, NULL, e);
+    H5Gclose(g);
+    return st;
+}
+
+mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const ckpt_state *st, const mps_sys *s,
+                     const runio_probes *pr, const char *spec_text, char *path, size_t npath, mf_err *e)
+{
+    char dir[CKPT_PATH_MAX], tmp[CKPT_PATH_MAX + 64];
+    snprintf(dir, sizeof dir, "%s/ckpt", rundir);
+    struct stat sb;
+    if (mkdir(dir, 0777) && errno != EEXIST)
+        return MF_ERR(e, MF_EIO, "cannot create the checkpoint folder %s: %s", dir, strerror(errno));
+    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode))
+        return MF_ERR(e, MF_EIO, "cannot write checkpoints: %s is not a folder", dir);
+    if (ckpt_path(path, npath, rundir, st->step) >= (int)npath)
+        return MF_ERR(e, MF_EIO, "run folder name too long: %.200s...", rundir);
+    rec r = {.id = id, .st = st, .dim = s->par.dim, .np = s->np, .nescaped = s->nescaped, .nprobe = pr->nprobe,
+             .nsamples = pr->n, .x = s->x, .v = s->v, .p = s->p, .X0 = s->X0, .xb = s->xb, .type = s->type,
+             .need = s->need, .pid = s->id, .sid = s->sid, .time = pr->time, .val = pr->val, .spec = spec_text};
+    hid_t f;
+    h5_quiet();
+    MF_CHECK(e, h5_create_tmp(path, tmp, sizeof tmp, &f, e)); /* in memory until h5_commit */
+    if (write_body(f, &r, e)) {
+        h5_abandon(f, tmp);
+        char msg[MF_ERR_MSG];
+        snprintf(msg, sizeof msg, "%s", e->msg);
+        return MF_ERR(e, MF_ENOMEM, "cannot build checkpoint %s: %s", path, msg);
+    }
+    MF_CHECK(e, h5_commit(f, tmp, path, e));
+    prune(rundir, keep < 1 ? 1 : keep);
+    return MF_OK;
+}
+
+/* ---- read ------------------------------------------------------------------------------ */
+
+void ckpt_data_release(ckpt_data *d)
+{
+    free(d->x);
+    free(d->v);
+    free(d->p);
+    free(d->X0);
+    free(d->xb);
+    free(d->type);
+    free(d->need);
+    free(d->pid);
+    free(d->sid);
+    free(d->time);
+    free(d->val);
+    free(d->spec);
+    memset(d, 0, sizeof *d);
+}
+
+static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
+{
+    char schema[64];
+    int ver;
+    if (h5_attr_get_string(f, ".", "schema", schema, sizeof schema, e) || strcmp(schema, CKPT_SCHEMA))
+        return MF_ERR(e, MF_EINPUT, "not an mpsfem checkpoint (no schema \"%s\")", CKPT_SCHEMA);
+    MF_CHECK(e, h5_attr_get_int(f, ".", "schema_version", &ver, 1, e));
+    if (ver != CKPT_SCHEMA_VERSION)
+        return MF_ERR(e, MF_EINPUT, "checkpoint schema version %d, this solver reads version %d", ver,
+                      CKPT_SCHEMA_VERSION);
+    MF_CHECK(e, h5_attr_get_string(f, ".", "case", d->id.case_name, sizeof d->id.case_name, e));
+    MF_CHECK(e, h5_attr_get_string(f, ".", "model", d->id.model, sizeof d->id.model, e));
+    MF_CHECK(e, get_hex(f, "model_hash", &d->id.model_hash, e));
+    MF_CHECK(e, get_hex(f, "spec_hash", &d->id.spec_hash, e));
+    unsigned long long want;
+    MF_CHECK(e, get_hex(f, "record_hash", &want, e));
+    int *sizes[] = {&d->dim, &d->np, &d->nprobe, &d->nsamples};
+    const char *snames[] = {"dim", "np", "nprobe", "nsamples"};
+    for (int k = 0; k < 4; k++) {
+        MF_CHECK(e, h5_attr_get_int(f, ".", snames[k], sizes[k], 1, e));
+        if (*sizes[k] < 0 || *sizes[k] > 1000000000)
+            return MF_ERR(e, MF_EIO, "attribute %s out of range: %d", snames[k], *sizes[k]);
+    }
+    MF_CHECK(e, h5_get_string(f, "spec", &d->spec, e));
+    for (size_t k = 0; k < sizeof FIELDS / sizeof *FIELDS; k++) {
+        char *p = (char *)&d->st + FIELDS[k].off;
+        if (FIELDS[k].kind == 'd')
+            MF_CHECK(e, h5_attr_get_double(f, "state", FIELDS[k].name, (double *)p, 1, e));
+        else if (FIELDS[k].kind == 'i')
+            MF_CHECK(e, h5_attr_get_int(f, "state", FIELDS[k].name, (int *)p, 1, e));
+        else
+            MF_CHECK(e, get_ll(f, "state", FIELDS[k].name, (long long *)p, e));
+    }
+    MF_CHECK(e, h5_attr_get_int(f, "state", "nescaped", &d->nescaped, 1, e));
+    size_t np = (size_t)d->np, ns = (size_t)d->nsamples, npr = (size_t)d->nprobe;
+    d->x = malloc(3 * np * sizeof *d->x + 1);
+    d->v = malloc(3 * np * sizeof *d->v + 1);
+    d->p = malloc(np * sizeof *d->p + 1);
+    d->X0 = malloc(3 * np * sizeof *d->X0 + 1);
+    d->xb = malloc(3 * np * sizeof *d->xb + 1);
+    d->type = malloc(np + 1);
+    d->need = malloc(np + 1);
+    d->pid = malloc(np * sizeof *d->pid + 1);
+    d->sid = malloc(np * sizeof *d->sid + 1);
+    d->time = malloc(ns * sizeof *d->time + 1);
+    d->val = malloc(ns * npr * sizeof *d->val + 1);
+    if (!d->x || !d->v || !d->p || !d->X0 || !d->xb || !d->type || !d->need || !d->pid || !d->sid || !d->time || !d->val)
+        return MF_ERR(e, MF_ENOMEM, "out of memory reading a checkpoint of %d particles", d->np);
+    MF_CHECK(e, get(f, "particles/position", H5T_NATIVE_DOUBLE, np, 3, d->x, e));
+    MF_CHECK(e, get(f, "particles/velocity", H5T_NATIVE_DOUBLE, np, 3, d->v, e));
+    MF_CHECK(e, get(f, "particles/pressure", H5T_NATIVE_DOUBLE, np, 0, d->p, e));
+    MF_CHECK(e, get(f, "particles/X0", H5T_NATIVE_DOUBLE, np, 3, d->X0, e));
+    MF_CHECK(e, get(f, "particles/xb", H5T_NATIVE_DOUBLE, np, 3, d->xb, e));
+    MF_CHECK(e, get(f, "particles/type", H5T_NATIVE_SCHAR, np, 0, d->type, e));
+    MF_CHECK(e, get(f, "particles/need", H5T_NATIVE_UCHAR, np, 0, d->need, e));
+    MF_CHECK(e, get(f, "particles/id", H5T_NATIVE_INT, np, 0, d->pid, e));
+    MF_CHECK(e, get(f, "particles/sid", H5T_NATIVE_INT, np, 0, d->sid, e));
+    MF_CHECK(e, get(f, "probes/time", H5T_NATIVE_DOUBLE, ns, 0, d->time, e));
+    MF_CHECK(e, get_r(f, "probes/values", H5T_NATIVE_DOUBLE, ns, npr, 2, d->val, e));
+    rec r = {.id = &d->id, .st = &d->st, .dim = d->dim, .np = d->np, .nescaped = d->nescaped, .nprobe = d->nprobe,
+             .nsamples = d->nsamples, .x = d->x, .v = d->v, .p = d->p, .X0 = d->X0, .xb = d->xb, .type = d->type,
+             .need = d->need, .pid = d->pid, .sid = d->sid, .time = d->time, .val = d->val, .spec = d->spec};
+    unsigned long long got = rec_hash(&r);
+    if (got != want)
+        return MF_ERR(e, MF_EIO, "record hash mismatch (stored %016llx, computed %016llx): corrupt", want, got);
+    return MF_OK;
+}
+
+mf_status ckpt_read(const char *path, ckpt_data *d, mf_err *e)
+{
+    memset(d, 0, sizeof *d);
+    hid_t f;
+    h5_quiet();
+    if (h5_open_ro(path, &f, e))
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    mf_status st = read_body(f, d, e);
+    if (H5Fclose(f) < 0 && !st)
+        st = MF_ERR(e, MF_EIO, "cannot close %s", path);
+    if (st) {
+        ckpt_data_release(d);
+        char msg[MF_ERR_MSG];
+        snprintf(msg, sizeof msg, "%s", e->msg);
+        return MF_ERR(e, st, "%s: %s", path, msg);
+    }
+    return MF_OK;
+}
+
+/* ---- restore --------------------------------------------------------------------------- */
+
+mf_status ckpt_restore(const ckpt_data *d, mps_sys *s, runio_probes *pr, mf_err *e)
+{
+    if (d->np != s->np || d->dim != s->par.dim)
+        return MF_ERR(e, MF_EINPUT, "checkpoint has %d particles in %d-D, the model %d in %d-D", d->np, d->dim, s->np,
+                      s->par.dim);
+    if (d->nprobe != pr->nprobe)
+        return MF_ERR(e, MF_EINPUT, "checkpoint has %d probes, the case %d", d->nprobe, pr->nprobe);
+    size_t np = (size_t)d->np;
+    memcpy(s->x, d->x, 3 * np * sizeof *s->x);
+    memcpy(s->v, d->v, 3 * np * sizeof *s->v);
+    memcpy(s->p, d->p, np * sizeof *s->p);
+    memcpy(s->X0, d->X0, 3 * np * sizeof *s->X0);
+    memcpy(s->xb, d->xb, 3 * np * sizeof *s->xb);
+    memcpy(s->type, d->type, np);
+    memcpy(s->need, d->need, np);
+    memcpy(s->id, d->pid, np * sizeof *s->id);
+    memcpy(s->sid, d->sid, np * sizeof *s->sid);
+    s->nescaped = d->nescaped;
+    MF_CHECK(e, mps_relist(s, e));
+    runio_probes_truncate(pr, 0);
+    for (int k = 0; k < d->nsamples; k++)
+        MF_CHECK(e, runio_probes_append(pr, d->time[k], d->val + (size_t)k * (size_t)d->nprobe, e));
+    return MF_OK;
+}

@@ -1,0 +1,181 @@
+# test_restart.sh - checkpoint and --resume (solver/ckpt.h): a stopped and resumed run ends
+# bitwise identical to an uninterrupted one (snapshots and probes.h5 by h5diff, data only;
+# summary.txt except the wall-time lines), also after SIGKILL at random moments (during
+# checkpoint writes too), after SIGTERM (exit 4), with a truncated or byte-flipped newest
+# checkpoint (reported by name, the previous one used), and after a failed checkpoint write
+# (file-size limit, a file in place of the folder).  Checkpoints of another case or of a
+# rebuilt model, and trajectory-changing --set on resume, are refused (exit 2).
+# One thread: results are the same with 2 (test_determinism.sh), and OpenMP with 2 threads
+# on a machine whose other core is busy runs many times slower.
+. tests/lib.sh
+S=$BIN/mpsfem-solver
+run() { # rundir model sets...  (fresh run, must succeed)
+    d=$1 m=$2; shift 2
+    $S "$m" -o "$d" --threads 1 --quiet "$@" 2>"$d.err" || { ko "run $d" "$(cat "$d.err")"; return 1; }
+}
+resume() { # rundir sets...  (must succeed)
+    d=$1; shift
+    $S --resume "$d" --threads 1 --quiet "$@" 2>"$d.rerr" || { ko "resume $d" "$(cat "$d.rerr")"; return 1; }
+}
+# same dirA dirB: every snapshot and probes.h5 equal (no gaps, no extra files), summaries equal
+# but for wall time
+differ() {
+    a=$(cd "$1/snap" && ls); b=$(cd "$2/snap" && ls)
+    [ "$a" = "$b" ] || { echo "snapshot lists differ: [$a] [$b]"; return 0; }
+    for f in "$1"/snap/*.h5 "$1/probes.h5"; do
+        h5diff -q "$f" "$2/${f#$1/}" >/dev/null 2>&1 || { echo "differs: ${f#$1/}"; return 0; }
+    done
+    strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s) ' "$1/summary.txt"; }
+    [ "$(strip "$1")" = "$(strip "$2")" ] || { echo "summary differs: $(strip "$1" | diff - "$2/summary.txt" | tr '\n' ' ')"; return 0; }
+    return 1
+}
+same() { # name dirA dirB
+    why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
+}
+
+$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db.h5" -q
+$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db4.h5" -q --set fluid.spacing=0.004
+$BIN/mpsfem-pre cases/tank2d_rigid.spec -o "$TMP/t2.h5" -q --set fluid.spacing=0.008
+$BIN/mpsfem-pre cases/hydrostatic3d.spec -o "$TMP/h3.h5" -q
+
+# ---- stop at N steps, resume to 2N: dam break (adaptive dt), rolling tank, 3-D hydrostatic
+DB="--set time.end=0.05 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=20"
+run "$TMP/db_ref" "$TMP/db.h5" $DB
+grep -q '^dt_min_s = 0.0005$' "$TMP/db_ref/summary.txt" && ko "dam break: dt adapts" "dt never changed" || ok "dam break: dt adapts"
+run "$TMP/db_r" "$TMP/db.h5" $DB --set time.end=0.025 && resume "$TMP/db_r" --set time.end=0.05 &&
+    same "dam break: stopped at t = 0.025 s and resumed = uninterrupted" "$TMP/db_ref" "$TMP/db_r"
+
+T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
+run "$TMP/t2_ref" "$TMP/t2.h5" $T2
+run "$TMP/t2_r" "$TMP/t2.h5" $T2 --set time.end=0.016 && resume "$TMP/t2_r" --set time.end=0.03 &&
+    same "rolling tank: stopped and resumed = uninterrupted" "$TMP/t2_ref" "$TMP/t2_r"
+
+H3="--set time.end=0.04 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=10"
+run "$TMP/h3_ref" "$TMP/h3.h5" $H3
+run "$TMP/h3_r" "$TMP/h3.h5" $H3 --set time.end=0.025 && resume "$TMP/h3_r" --set time.end=0.04 &&
+    same "3-D hydrostatic: stopped and resumed = uninterrupted" "$TMP/h3_ref" "$TMP/h3_r"
+
+# ---- SIGTERM: checkpoint, exit 4, the resume command printed
+K="--set time.end=0.1 --set time.snapshot_interval=0.02 --set time.checkpoint_steps=3 --set time.checkpoint_keep=2"
+run "$TMP/k_ref" "$TMP/db4.h5" $K
+$S "$TMP/db4.h5" -o "$TMP/term" --threads 1 --quiet $K --set time.checkpoint_steps=0 2>"$TMP/term.err" &
+pid=$!
+sleep 0.3
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 4 ] && grep -q "resume with: .*--resume $TMP/term" "$TMP/term.err" && ls "$TMP"/term/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+    ok "SIGTERM: checkpoint written, exit 4, resume command printed"
+else
+    ko "SIGTERM: checkpoint written, exit 4, resume command printed" "exit $rc: $(cat "$TMP/term.err")"
+fi
+grep -q '^status = interrupted$' "$TMP/term/summary.txt" && ok "SIGTERM: summary says interrupted" ||
+    ko "SIGTERM: summary says interrupted" "$(cat "$TMP/term/summary.txt")"
+resume "$TMP/term" && same "SIGTERM: resumed = uninterrupted" "$TMP/k_ref" "$TMP/term"
+
+# ---- SIGKILL at random moments (checkpoint every 3 steps: many kills land in a write),
+# then once more during the resumed run; every resume must succeed and end identical
+bad=0 kills=0 notes=""
+for i in $(seq 1 20); do
+    d="$TMP/kill$i"
+    $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K 2>/dev/null &
+    pid=$!
+    sleep "$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", 0.05 + 0.4 * rand() }')"
+    kill -KILL $pid 2>/dev/null && kills=$((kills + 1))
+    wait $pid 2>/dev/null
+    ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1 || $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K --set time.end=0.01 2>/dev/null
+    $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err" &
+    pid=$!
+    sleep "$(awk -v i=$i 'BEGIN { srand(100 + i); printf "%.3f", 0.05 + 0.2 * rand() }')"
+    kill -KILL $pid 2>/dev/null && kills=$((kills + 1))
+    wait $pid 2>/dev/null
+    if ! $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err"; then
+        bad=$((bad + 1)) notes="$notes [$i: resume failed: $(cat "$d.err")]"
+    elif grep -q unusable "$d.err" || ls "$d"/ckpt/*.corrupt >/dev/null 2>&1; then
+        bad=$((bad + 1)) notes="$notes [$i: a checkpoint left by SIGKILL was unusable: $(cat "$d.err")]"
+    elif why=$(differ "$TMP/k_ref" "$d"); then
+        bad=$((bad + 1)) notes="$notes [$i: $why]"
+    fi
+    rm -rf "$d"
+done
+[ $bad -eq 0 ] && ok "SIGKILL: 20 trials ($kills kills), every resume valid and identical" ||
+    ko "SIGKILL: 20 trials ($kills kills), every resume valid and identical" "$bad bad:$notes"
+
+# ---- a truncated and a byte-flipped newest checkpoint: reported by name, the previous one
+# used.  Flips: in the stored spec text (the record hash catches it) and at 1/4, 1/2, 3/4 of
+# the file (particle data under Fletcher32, or unused space: then harmless); every resume
+# must end identical and the data flips must be caught.
+flip() { # file offset
+    b=$(od -An -tu1 -j "$2" -N1 "$1" | tr -d ' ')
+    printf "$(printf '\\%03o' $(((b + 1) % 256)))" | dd of="$1" bs=1 seek="$2" conv=notrunc 2>/dev/null
+}
+p="$TMP/c_pristine"
+run "$p" "$TMP/db4.h5" $K --set time.checkpoint_steps=20 --set time.checkpoint_keep=3 --set time.end=0.07
+new=$(cd "$p/ckpt" && ls ckpt_*.h5 | tail -1)
+size=$(stat -c %s "$p/ckpt/$new")
+spec_off=$(grep -obUa "name = dambreak2d" "$p/ckpt/$new" | head -1 | cut -d: -f1)
+caught=0
+for how in truncated spec q1 q2 q3; do
+    d="$TMP/c_$how"
+    rm -rf "$d" && cp -r "$p" "$d"
+    case $how in
+    truncated) truncate -s $((size / 2)) "$d/ckpt/$new" ;;
+    spec) flip "$d/ckpt/$new" $((spec_off + 7)) ;;
+    q1) flip "$d/ckpt/$new" $((size / 4)) ;;
+    q2) flip "$d/ckpt/$new" $((size / 2)) ;;
+    q3) flip "$d/ckpt/$new" $((3 * size / 4)) ;;
+    esac
+    resume "$d" --set time.end=0.1 || continue
+    reported=0
+    grep -q "checkpoint $d/ckpt/$new is unusable" "$d.rerr" && reported=1
+    case $how in
+    truncated | spec)
+        [ $reported = 1 ] && ok "$how: newest checkpoint reported by name" || ko "$how: newest checkpoint reported by name" "$(cat "$d.rerr")" ;;
+    *) caught=$((caught + reported)) ;;
+    esac
+    same "$how: resumed (from the previous checkpoint if reported) = uninterrupted" "$TMP/k_ref" "$d"
+done
+[ $caught -ge 1 ] && ok "byte flips in the particle data caught ($caught of 3)" || ko "byte flips in the particle data caught" "none of 3"
+
+# ---- refusals: another case's checkpoint, a rebuilt model, a trajectory-changing --set
+run "$TMP/x_db" "$TMP/db4.h5" $K --set time.end=0.02
+run "$TMP/x_t2" "$TMP/t2.h5" $T2 --set time.end=0.002 --set time.checkpoint_steps=2
+rm -f "$TMP"/x_db/ckpt/*
+cp "$TMP"/x_t2/ckpt/* "$TMP/x_db/ckpt/"
+$S --resume "$TMP/x_db" --quiet 2>"$TMP/x.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "belongs to another run" "$TMP/x.err" && ok "checkpoint of another case refused (exit 2)" ||
+    ko "checkpoint of another case refused (exit 2)" "exit $rc: $(cat "$TMP/x.err")"
+cp "$TMP/db4.h5" "$TMP/m2.h5"
+run "$TMP/x_m" "$TMP/m2.h5" $K --set time.end=0.02
+$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/m2.h5" -q --set fluid.spacing=0.005
+$S --resume "$TMP/x_m" --quiet 2>"$TMP/x.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "belongs to model .*m2.h5 (hash" "$TMP/x.err" && ok "checkpoint of a rebuilt model refused (exit 2)" ||
+    ko "checkpoint of a rebuilt model refused (exit 2)" "exit $rc: $(cat "$TMP/x.err")"
+$S --resume "$TMP/x_db" --quiet --set time.cfl=0.1 2>"$TMP/x.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "only time.end" "$TMP/x.err" && ok "--resume refuses --set time.cfl (exit 2)" ||
+    ko "--resume refuses --set time.cfl (exit 2)" "exit $rc: $(cat "$TMP/x.err")"
+
+# ---- a checkpoint write that fails: file-size limit (as a full disk), a file in place of ckpt/
+d="$TMP/full"
+run "$d" "$TMP/db4.h5" $K --set time.checkpoint_steps=20 --set time.end=0.05
+before=$(ls "$d"/ckpt)
+lim=$(( $(stat -c %s "$(ls "$d"/ckpt/ckpt_*.h5 | tail -1)") - 4096 ))
+prlimit --fsize=$lim $S --resume "$d" --quiet --set time.end=0.1 2>"$d.ferr"
+rc=$?
+if [ $rc -eq 3 ] && grep -q "checkpoint" "$d.ferr" && grep -q "last good checkpoint" "$d.ferr" &&
+    [ "$(ls "$d"/ckpt)" = "$before" ]; then
+    ok "checkpoint write beyond the file-size limit: exit 3, clear error, previous checkpoints intact"
+else
+    ko "checkpoint write beyond the file-size limit: exit 3, clear error, previous checkpoints intact" \
+        "exit $rc: $(cat "$d.ferr"); ckpt: $(ls "$d"/ckpt | tr '\n' ' ')"
+fi
+resume "$d" --set time.end=0.1 && same "after the failed write: resumed = uninterrupted" "$TMP/k_ref" "$d"
+d="$TMP/nodir"
+mkdir -p "$d" && : >"$d/ckpt"
+$S "$TMP/db4.h5" -o "$d" --quiet $K 2>"$d.err"
+rc=$?
+[ $rc -eq 3 ] && grep -q "ckpt is not a folder" "$d.err" && ok "a file in place of ckpt/: exit 3, clear error" ||
+    ko "a file in place of ckpt/: exit 3, clear error" "exit $rc: $(cat "$d.err")"
