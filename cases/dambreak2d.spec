@@ -11,7 +11,7 @@ description = Martin & Moyce dam break, a = 0.05715 m, column 2a high
 size = 0.32 0.16           # m: room for the front to run to x = 0.3 m
 wall_layers = 2
 dummy_layers = 2
-wall_height = 0.14
+wall_height = 0            # closed: the run-up at the end wall would overtop an open tank
 
 [fluid]
 spacing = 0.0019           # m: a / l0 = 30 layers across the column

@@ -121,6 +121,10 @@ def contained(run, x0, x1, y0, margin):
         out = np.maximum.reduce([x0 - x[fl, 0], x[fl, 0] - x1, y0 - x[fl, 1]])
         worst = max(worst, float(out.max()))
         n += 1
+    if n == 0:
+        report(False, "particle count constant, none escaped", "no snapshots in " + run)
+        report(False, "no fluid particle leaks through a wall", "no snapshots in " + run)
+        return
     report(same, "particle count constant, none escaped", "count or escapes changed")
     report(worst <= margin, "no fluid particle leaks through a wall", "%.4g m beyond the wall surface" % worst)
 
