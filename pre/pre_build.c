@@ -42,6 +42,15 @@ static int outside(int i, int n)
     return i < 0 ? -i : (i >= n ? i - n + 1 : 0);
 }
 
+/* Does x lie within structure p's rectangle along its in-plane axes (edges included)? */
+static int in_plane(const case_structure *p, int dim, const double x[3])
+{
+    for (int b = 0; b < dim; b++)
+        if (b != p->axis && (x[b] < p->lo[b] - 1e-9 || x[b] > p->hi[b] + 1e-9))
+            return 0;
+    return 1;
+}
+
 /* Structure a shell particle at x rides on: on the outer side of a wall structure's plane,
  * with its in-plane coordinates within the rectangle (edges included). */
 static int wall_structure(const mf_case *c, const double x[3], const double lo[3], const double hi[3])
@@ -54,11 +63,7 @@ static int wall_structure(const mf_case *c, const double x[3], const double lo[3
         int at_lo = fabs(p->lo[a] - lo[a]) < 1e-9;
         if (at_lo ? x[a] >= lo[a] : x[a] <= hi[a])
             continue;
-        int in = 1;
-        for (int b = 0; b < c->dim; b++)
-            if (b != a && (x[b] < p->lo[b] - 1e-9 || x[b] > p->hi[b] + 1e-9))
-                in = 0;
-        if (in)
+        if (in_plane(p, c->dim, x))
             return s;
     }
     return -1;
@@ -74,17 +79,13 @@ static int baffle_at(const mf_case *c, const double x[3])
         int a = p->axis;
         if (fabs(x[a] - p->lo[a]) > p->layers * c->l0 / 2)
             continue;
-        int in = 1;
-        for (int b = 0; b < c->dim; b++)
-            if (b != a && (x[b] < p->lo[b] - 1e-9 || x[b] > p->hi[b] + 1e-9))
-                in = 0;
-        if (in)
+        if (in_plane(p, c->dim, x))
             return s;
     }
     return -1;
 }
 
-static mf_status build_mesh(const mf_case *c, const mf_model *m, int s, model_structure *p, mf_err *e)
+static mf_status build_mesh(const mf_case *c, int s, model_structure *p, mf_err *e)
 {
     const case_structure *cs = &c->st[s];
     snprintf(p->name, sizeof p->name, "%s", cs->name);
@@ -117,7 +118,6 @@ static mf_status build_mesh(const mf_case *c, const mf_model *m, int s, model_st
     p->elem = mf_calloc(e, (size_t)p->nelem * (size_t)p->nvert, sizeof *p->elem, "plate elements");
     if (!p->node || !p->elem)
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
-    (void)m;
     /* node (i, j) = j (nu + 1) + i at origin + i du e_u + j dv e_v */
     for (int j = 0; j < nvn; j++)
         for (int i = 0; i <= p->nu; i++) {
@@ -237,7 +237,7 @@ mf_status pre_build(const mf_case *c, const char *spec_text, mf_model *m, pre_re
     strcpy(m->spec_text, spec_text);
     m->hash = spec_hash(spec_text);
     for (int s = 0; s < c->nstruct; s++)
-        if (build_mesh(c, m, s, &m->st[s], e)) {
+        if (build_mesh(c, s, &m->st[s], e)) {
             model_release(m);
             return mf_err_frame(e, __FILE__, __LINE__, __func__);
         }

@@ -165,12 +165,9 @@ int main(void)
     int nk;
     const spec_keydef *k = spec_keys(&nk);
     int bad_keys = 0;
-    for (int i = 0; i < nk; i++) {
-        spec_value v = {0};
-        (void)v;
+    for (int i = 0; i < nk; i++)
         if (!k[i].help || !k[i].help[0] || !k[i].unit)
             bad_keys++;
-    }
     TL_CHECK(bad_keys == 0, "key table documented", "%d keys without help or unit", bad_keys);
     return tl_finish();
 }
