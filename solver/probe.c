@@ -19,7 +19,7 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
                 continue;
             double X[3];
             motion_to_tank(R, d, mo->a, &s->x[3 * i], X);
-            if (pr->type == PROBE_PRESSURE) {
+            if (pr->type == PROBE_PRESSURE && ty == PT_FLUID) {
                 double r2 = 0;
                 for (int a = 0; a < dim; a++)
                     r2 += (X[a] - pr->pos[a]) * (X[a] - pr->pos[a]);
