@@ -126,9 +126,10 @@ static int cmd_vtk(int argc, char **argv)
     post_vtk_report r;
     if (post_vtk_run(argv[optind], out, fluid, &r, &e))
         return fail(&e);
-    printf("wrote %d snapshot%s (%lld particles%s) and %d structure file%s to %s (%.3g MB); open %s/particles.pvd\n",
+    printf("wrote %d snapshot%s (%lld particles%s) and %d structure file%s to %s (%.3g MB); open %s/%s\n",
            r.nsnap, r.nsnap == 1 ? "" : "s", r.npoints, fluid ? ", fluid only" : "", r.nstructfiles,
-           r.nstructfiles == 1 ? "" : "s", r.outdir, (double)r.bytes / 1e6, r.outdir);
+           r.nstructfiles == 1 ? "" : "s", r.outdir, (double)r.bytes / 1e6, r.outdir,
+           r.npoints == 0 && r.nstructfiles > 0 ? "structure_*.pvd (no particles in this run)" : "particles.pvd");
     return 0;
 }
 
