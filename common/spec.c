@@ -128,7 +128,7 @@ static const spec_keydef KEYS[] = {
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "use max(P, 0) in the pressure gradient (negative pressures from the PPE pull particles into clumps)"},
  {"mps", "hydrostatic_split", SPEC_REAL, "l0", 0, 1000, "0", NULL, 0,
-  "apply the gradient model to P minus the hydrostatic pressure below this depth under the lowest top of the fluid's columns (eased in over 2 l0), and add that part's gradient exactly: the sum form's zeroth-order term, proportional to the absolute pressure, stiffens the packing (free waves 12 % fast, issue 3); 0: off"},
+  "apply the gradient model to P minus the hydrostatic pressure below this depth under the lowest top of the fluid's columns (eased in over 2 l0), and add that part's gradient exactly: the sum form's zeroth-order term, proportional to the absolute pressure, stiffens the packing (free waves 12 % fast, issue 3); experimental: it does not pin the pressure (hydrostatic column 8 % low at 2), not for pressure studies; 0: off"},
  {"mps", "collision_distance", SPEC_REAL, "l0", 0, 1, "0.5", NULL, 0,
   "particle pairs closer than this are separated by an inelastic collision; 0: off"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},
