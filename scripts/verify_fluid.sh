@@ -9,8 +9,9 @@
 #    force of the solver's own pressure-gradient terms between fluid and floor particles.
 #  - dam break front within 10 % of Martin & Moyce over the table's range: their measured
 #    front scatters by several % and the first rows depend on the release.
-#  - sloshing period within 3 % of linear theory (the issue's bound), from the mode-1 part of
+#  - sloshing period (deep tank) within 3 % of linear theory (the issue's bound), from the mode-1 part of
 #    the surface profile in the snapshots (a single wave probe is noisier: reported only).
+#  - no leaks: no fluid particle more than half a spacing beyond a wall's inner surface.
 cd "$(dirname "$0")/.." && . tests/lib.sh
 PY=/usr/bin/python3
 C=tests/fluid_check.py
@@ -27,8 +28,17 @@ $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.
 $PY $C dambreak "$TMP/d" 0.05715 0.10
 $PY $C contained "$TMP/d" 0 0.3192 0 0.001
 
+# The period is asserted on the deep tank (slosh2d_deep: h = 0.3556 m, a released 2 l0 step,
+# amplitude 1 l0): the shallow slosh2d's 1 deg pulse makes a 2 mm wave (0.2 l0) whose orbital
+# velocity is below the particles' velocity noise, so its period moves by +-6 % with any small
+# change (cases/README.md, "Session 4"); it is run for containment and its period reported.
+$BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q
+$BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
+$PY $C slosh "$TMP/sd" 1.1675 0.03 0.05 0.9
+$PY $C contained "$TMP/sd" 0 0.9 0 0.0089
+
 $BIN/mpsfem-pre cases/slosh2d.spec -o "$TMP/s.h5" -q
 $BIN/mpsfem-solver "$TMP/s.h5" -o "$TMP/s" --threads 2 --quiet --set time.snapshot_interval=0.05 2>"$TMP/err" \
     || ko "sloshing run" "$(cat "$TMP/err")"
-$PY $C slosh "$TMP/s" 1.9171 0.03 0.8 0.9
+$PY $C slosh "$TMP/s" 1.9171 0.03 0.8 0.9 | sed -n 's/^# /# shallow, reported: /p'
 grep -q '^escaped = 0$' "$TMP/s/summary.txt" && ok "sloshing: no particle left the tank" || ko "sloshing: no particle left the tank" "$(grep escaped "$TMP/s/summary.txt")"
