@@ -1,4 +1,4 @@
-# Free first-mode sloshing in deep water (2-D), a diagnostic of issue 3 (not in make test):
+# Free first-mode sloshing in deep water (2-D), the period check of `make verify` (issue 3):
 # the paper's tank length with h = 0.3556 m of water (kh = 1.24; refdata/sloshing_periods.csv:
 # T1 = 1.1675 s), released at rest from a step of 2 l0 in the free surface at mid-tank (21
 # layers left, 19 right), no tank motion.  Unlike the shallow slosh2d, the period hardly

@@ -28,10 +28,11 @@ $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.
 $PY $C dambreak "$TMP/d" 0.05715 0.10
 $PY $C contained "$TMP/d" 0 0.3192 0 0.001
 
-# The period is asserted on the deep tank (slosh2d_deep: h = 0.3556 m, a released 2 l0 step,
-# amplitude 1 l0): the shallow slosh2d's 1 deg pulse makes a 2 mm wave (0.2 l0) whose orbital
-# velocity is below the particles' velocity noise, so its period moves by +-6 % with any small
-# change (cases/README.md, "Session 4"); it is run for containment and its period reported.
+# The period is asserted on the deep tank (slosh2d_deep: h = 0.3556 m, a released 2 l0
+# step, mode-1 amplitude 23 mm = 1.3 l0).  The shallow slosh2d's 1 deg pulse makes a 2 mm
+# wave (0.2 l0) whose orbital velocity is below the particles' velocity noise, so its period
+# moves by +-6 % with any small change (cases/README.md, "Session 4"): it is run for
+# containment and its period reported.
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q
 $BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
 $PY $C slosh "$TMP/sd" 1.1675 0.03 0.05 0.9
