@@ -663,7 +663,9 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         if ((st = trim_snapshots(o->rundir, d.st.snap, e)))
             goto done;
     } else {
-        ckpt_clear(o->rundir); /* a fresh run: the checkpoints of an earlier run here are void */
+        ckpt_clear(o->rundir); /* a fresh run: the checkpoints and snapshots of an earlier run here are void */
+        if ((st = trim_snapshots(o->rundir, 0, e)))
+            goto done;
         snprintf(x.id.case_name, sizeof x.id.case_name, "%s", c.name);
         if (!realpath(o->model, model_abs))
             snprintf(model_abs, sizeof model_abs, "%s", o->model);

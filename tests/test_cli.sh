@@ -77,3 +77,10 @@ prlimit --fsize=50000 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/full" --quiet --se
     && ok "full disk while writing a snapshot: exit 3, clear error" || ko "full disk while writing a snapshot" "rc $rc: $(cat "$TMP/full.err")"
 left=$(ls "$TMP/full/snap" 2>/dev/null | wc -l)
 [ "$left" -eq 0 ] && [ -s "$TMP/full/spec.txt" ] && ok "no partial snapshot or temporary left" || ko "no partial snapshot or temporary left" "$(ls "$TMP/full/snap")"
+
+# a fresh run into the folder of an earlier, longer one: none of the earlier snapshots is left
+# to be read as this run's
+$BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/again" --quiet --set time.end=0.02 --set time.snapshot_interval=0.005 2>/dev/null
+$BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/again" --quiet --set time.end=0.01 --set time.snapshot_interval=0.005 2>"$TMP/err"
+n=$(ls "$TMP/again/snap" | wc -l)
+[ "$n" -eq 3 ] && ok "a fresh run deletes an earlier run's snapshots" || ko "a fresh run deletes an earlier run's snapshots" "$n files: $(ls "$TMP/again/snap")"
