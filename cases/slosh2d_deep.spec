@@ -5,7 +5,9 @@
 # depends on the depth (dT/T = -0.21 dh/h), so an error in the particle surface's position
 # (l0/2) cannot hide in it.  The step's mode-1 amplitude is about 0.64 x 2 l0 = 23 mm
 # (a k = 0.08: linear).  l0 = 0.3556 m / 20 does not divide L: the lattice is 51 cells
-# (0.9068 m).  Measured: period -11.7 % at 20 layers, -13.2 % at 40 (cases/README.md).
+# (0.9068 m).  It runs with the hydrostatic split and shifting ([mps]): the paper's scheme
+# (hydrostatic_split = 0, shifting = 0) makes the period -11.7 % at 20 layers and -13.2 % at
+# 40; the split about -3.5 % at both, and at dt 1e-4 (cases/README.md, "Session 5").
 [case]
 name = slosh2d_deep
 dim = 2
@@ -49,3 +51,5 @@ checkpoint_steps = 0
 re_number = 2.1
 re_laplacian = 3.1
 gradient = sum
+hydrostatic_split = 2      # l0: R follows the local surface 2 l0 down (issue 3)
+shifting = 0.02            # needed by the split

@@ -272,6 +272,10 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->shift = real(s, mp, "shifting");
     c->wall_limit = (int)real(s, mp, "wall_limit");
     c->hydro_split = real(s, mp, "hydrostatic_split");
+    if (c->hydro_split > 0 && !(c->shift > 0))
+        spec_error(s, spec_keyline(s, mp, "hydrostatic_split"),
+                   "[mps] hydrostatic_split: %g needs mps.shifting > 0 (the packing it leaves is unstable without "
+                   "shifting, issue 3), got shifting = %g", c->hydro_split, c->shift);
     c->ppe_tol = real(s, mp, "ppe_tol");
     c->ppe_maxit = (int)real(s, mp, "ppe_maxit");
     c->precond = (int)real(s, mp, "preconditioner");

@@ -128,7 +128,7 @@ static const spec_keydef KEYS[] = {
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "use max(P, 0) in the pressure gradient (negative pressures from the PPE pull particles into clumps)"},
  {"mps", "hydrostatic_split", SPEC_REAL, "l0", 0, 1000, "0", NULL, 0,
-  "apply the gradient model to P minus the hydrostatic pressure below this depth under the lowest top of the fluid's columns (eased in over 2 l0), and add that part's gradient exactly: the sum form's zeroth-order term, proportional to the absolute pressure, stiffens the packing (free waves 12 % fast, issue 3); experimental: it does not pin the pressure (hydrostatic column 8 % low at 2), not for pressure studies; 0: off"},
+  "hydrostatic split: R = rho g (eta - this many l0 - y) below the local top eta of the fluid (2 l0 columns, smoothed; off in columns whose pressure is far below R) is applied exactly before the PPE, which solves for P - R; the sum form's zeroth-order term then acts on P - R only, not on the absolute pressure that stiffens the packing (free waves 12 % fast without it, about 3 % with it at 2, issue 3).  Needs mps.shifting > 0: the weakly repelling packing it leaves is unstable alone.  For waves and sloshing; a collapsing column (dam break) fragments.  0: off (the paper's scheme)"},
  {"mps", "collision_distance", SPEC_REAL, "l0", 0, 1, "0.5", NULL, 0,
   "particle pairs closer than this are separated by an inelastic collision; 0: off"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},

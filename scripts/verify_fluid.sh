@@ -33,10 +33,15 @@ $PY $C contained "$TMP/d" 0 0.3192 0 0.001
 # wave (0.2 l0) whose orbital velocity is below the particles' velocity noise, so its period
 # moves by +-6 % with any small change (cases/README.md, "Session 4"): it is run for
 # containment and its period reported.
+# The case runs with the hydrostatic split and shifting (its header); the paper's scheme on
+# the same tank is run after it and reported.
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q
 $BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
 $PY $C slosh "$TMP/sd" 1.1675 0.03 0.05 0.9
 $PY $C contained "$TMP/sd" 0 0.9 0 0.0089
+$BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sp.h5" -q --set mps.hydrostatic_split=0 --set mps.shifting=0
+$BIN/mpsfem-solver "$TMP/sp.h5" -o "$TMP/sp" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run, paper's scheme" "$(cat "$TMP/err")"
+$PY $C slosh "$TMP/sp" 1.1675 0.03 0.05 0.9 | sed -n 's/^# sloshing: mode-1/# deep, paper'"'"'s scheme (reported): mode-1/p'
 
 $BIN/mpsfem-pre cases/slosh2d.spec -o "$TMP/s.h5" -q
 $BIN/mpsfem-solver "$TMP/s.h5" -o "$TMP/s" --threads 2 --quiet --set time.snapshot_interval=0.05 2>"$TMP/err" \

@@ -37,6 +37,12 @@ void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, doubl
     *F0 = f * sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
 }
 
+/* the pressure the gradient model sees: max(P, 0) with mps.clamp_negative */
+static inline double clampv(const mps_params *p, double v)
+{
+    return p->clamp_neg && v < 0 ? 0.0 : v;
+}
+
 static double dist(const double *a, const double *b, int dim, double r[3])
 {
     double d2 = 0;
@@ -108,8 +114,13 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     s->sid = mf_calloc(e, n1, sizeof *s->sid, "structure ids");
     s->row = mf_calloc(e, n1, sizeof *s->row, "PPE rows");
     s->perm = mf_calloc(e, n1, sizeof *s->perm, "permutation");
+    if (c->hydro_split > 0) {
+        s->split.R = mf_calloc(e, n1, sizeof *s->split.R, "split reference");
+        s->split.ga = mf_calloc(e, n3, sizeof *s->split.ga, "split acceleration");
+    }
     if (!s->x || !s->v || !s->X0 || !s->xb || !s->ds || !s->acc || !s->tmp || !s->p || !s->n || !s->rhs || !s->sol ||
-        !s->type || !s->surf || !s->need || !s->id || !s->sid || !s->row || !s->perm) {
+        !s->type || !s->surf || !s->need || !s->id || !s->sid || !s->row || !s->perm ||
+        (c->hydro_split > 0 && (!s->split.R || !s->split.ga))) {
         mps_release(s);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
     }
@@ -144,6 +155,12 @@ void mps_release(mps_sys *s)
     free(s->row);
     free(s->perm);
     free(s->tmp);
+    free(s->split.eta);
+    free(s->split.w);
+    free(s->split.occ);
+    free(s->split.amp);
+    free(s->split.R);
+    free(s->split.ga);
     free(s->sstart);
     free(s->sidx);
     nbr_release(&s->nl);
@@ -504,49 +521,17 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap */
         s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
 
-        s->sol[ri] = s->p[i];
+        s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
     }
     return MF_OK;
 }
 
-/* The hydrostatic split's reference level: the top of the fluid in columns 2 l0 wide (x, and
- * z in 3-D, earth frame), its lowest column, less mps.hydrostatic_split l0, so that P - R
- * keeps a positive background of that many rho g l0 (the sum form's repulsion).  Columns
- * and maxima, not the free-surface flags: a disordered interior has particles flagged by
- * n < beta n0.  A thin film anywhere lowers the level and the split fades out: the paper's
- * gradient is the fallback.  -inf (no split) if there is no fluid or the grid is huge. */
-static double split_level(const mps_sys *s)
-{
-    const int dim = s->par.dim;
-    double b = 2 * s->par.l0, lo[3] = {INFINITY, 0, INFINITY}, hi[3] = {-INFINITY, 0, -INFINITY};
-    for (int i = 0; i < s->np; i++)
-        if (s->type[i] == PT_FLUID)
-            for (int q = 0; q < 3; q += 2) {
-                lo[q] = fmin(lo[q], s->x[3 * i + q]);
-                hi[q] = fmax(hi[q], s->x[3 * i + q]);
-            }
-    if (!(lo[0] <= hi[0]))
-        return -INFINITY;
-    long nx = (long)((hi[0] - lo[0]) / b) + 1, nz = dim == 3 ? (long)((hi[2] - lo[2]) / b) + 1 : 1;
-    if (nx * nz > 10000000L)
-        return -INFINITY;
-    double *top = malloc((size_t)(nx * nz) * sizeof *top), level = INFINITY;
-    if (!top)
-        return -INFINITY;
-    for (long c = 0; c < nx * nz; c++)
-        top[c] = -INFINITY;
-    for (int i = 0; i < s->np; i++)
-        if (s->type[i] == PT_FLUID) {
-            long cx = (long)((s->x[3 * i] - lo[0]) / b), cz = dim == 3 ? (long)((s->x[3 * i + 2] - lo[2]) / b) : 0;
-            double *t = &top[cz * nx + cx];
-            *t = fmax(*t, s->x[3 * i + 1]);
-        }
-    for (long c = 0; c < nx * nz; c++)
-        if (top[c] > -INFINITY)
-            level = fmin(level, top[c]);
-    free(top);
-    return level - s->par.hydro_split * s->par.l0;
-}
+/* ---- the hydrostatic split ---------------------------------------------------------- */
+
+#define SPLIT_COL 2.0    /* column width, l0 */
+#define SPLIT_CELLS 5e7  /* larger occupancy grids (a very tall or wide scene): no split */
+#define SPLIT_Q_OFF 0.2  /* column pressure ratios q (see split_field) where the split is off, */
+#define SPLIT_Q_FULL 0.5 /* and where it is fully on */
 
 /* The depth profile of the split's R = rho g ramp(h - y): u for u > b, 0 for u < -b, and
  * (u + b)^2 / (4 b) in between (continuous slope, so the exact gradient has no step that
@@ -560,34 +545,220 @@ static inline double split_ramp(double u, double b, int deriv)
     return deriv ? (u + b) / (2 * b) : (u + b) * (u + b) / (4 * b);
 }
 
-/* The pressure acceleration a_i = -<grad P>_i / rho of every fluid particle, eq. 4 (sum
- * form) or the classic P_j - P_min form, from the pressures P[] at the current positions.
- * With the hydrostatic split the model is applied to P - R, R = rho g ramp(h - y) the
- * hydrostatic pressure below the level h (eased in over h +- l0), and grad R is added exactly:
- * the sum form's zeroth-order term 2 P_i sum_j (r_ij / r_ij^2) W_ij then sees only the
- * small P - R, not the absolute pressure.  R depends on positions only, so the split adds
- * an explicit body force and leaves the projection's symmetry alone.  Returns the largest
- * |a|. */
-double mps_pressure_accel(const mps_sys *s, const double *P, double *acc)
+/* The split's surface eta(x, z) (see mps_split in mps.h).  Per column: the top of the fluid
+ * stacked up from the column's lowest particle, a gap of at most one l0 cell allowed, so a
+ * drop or jet above an air gap is not taken for the surface; the top is the highest particle
+ * in the stack (continuous in the positions).  Then the lowest top of each column and its
+ * neighbours (spikes narrower than three columns out), then a 1-2-1 average (a smooth
+ * reference).  An empty column has no surface, nor have its neighbours: R = 0 there, and
+ * near fronts, films and gaps the model sees the whole pressure, as the paper's does.
+ * Serial and order-independent: the result is bitwise the same for any thread count. */
+static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
+{
+    const mps_params *p = &s->par;
+    mps_split *sp = &s->split;
+    const int dim = p->dim, np = s->np;
+    sp->on = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < np; i++)
+        if (s->type[i] == PT_FLUID)
+            for (int q = 0; q < dim; q++) {
+                lo[q] = fmin(lo[q], s->x[3 * i + q]);
+                hi[q] = fmax(hi[q], s->x[3 * i + q]);
+            }
+    if (!(lo[0] <= hi[0]))
+        return MF_OK; /* no fluid: no split */
+    double b = SPLIT_COL * p->l0, cy = p->l0;
+    double fx = (hi[0] - lo[0]) / b + 1, fz = dim == 3 ? (hi[2] - lo[2]) / b + 1 : 1, fy = (hi[1] - lo[1]) / cy + 1;
+    if (fx * fz * fy > SPLIT_CELLS)
+        return MF_ERR(e, MF_ENUM,
+                      "hydrostatic split: the fluid spans %.3g x %.3g x %.3g m, %.3g column cells (limit %.0e): "
+                      "particles far from the rest (mps.hydrostatic_split = 0 runs without the split)",
+                      hi[0] - lo[0], hi[1] - lo[1], dim == 3 ? hi[2] - lo[2] : 0.0, fx * fz * fy, SPLIT_CELLS);
+    int nx = (int)fx, nz = (int)fz, ny = (int)fy;
+    size_t nc = (size_t)nx * (size_t)nz, no = nc * (size_t)ny;
+    if (nc > sp->ccap) {
+        double *et = realloc(sp->eta, nc * sizeof *et), *w = et ? realloc(sp->w, 5 * nc * sizeof *w) : NULL;
+        double *a = w ? realloc(sp->amp, nc * sizeof *a) : NULL;
+        if (et)
+            sp->eta = et;
+        if (w)
+            sp->w = w;
+        if (a)
+            sp->amp = a;
+        if (!a)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the hydrostatic split's %zu columns", nc);
+        sp->ccap = nc;
+    }
+    if (no > sp->ocap) {
+        unsigned char *o = realloc(sp->occ, no);
+        if (!o)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the hydrostatic split's %zu column cells", no);
+        sp->occ = o;
+        sp->ocap = no;
+    }
+    sp->nx = nx, sp->nz = nz, sp->ny = ny, sp->b = b;
+    sp->x0 = lo[0], sp->y0 = lo[1], sp->z0 = dim == 3 ? lo[2] : 0;
+    unsigned char *occ = sp->occ;
+    double *top = sp->w, *lim = sp->w + nc, *ero = sp->w + 2 * nc, *spr = sp->w + 3 * nc, *srr = sp->w + 4 * nc;
+    memset(occ, 0, no);
+#define SPLIT_COLUMN(i)                                                                                              \
+    ((size_t)(dim == 3 ? (int)((s->x[3 * (i) + 2] - sp->z0) / b) : 0) * (size_t)nx + (size_t)(int)((s->x[3 * (i)] - sp->x0) / b))
+    for (int i = 0; i < np; i++)
+        if (s->type[i] == PT_FLUID)
+            occ[SPLIT_COLUMN(i) * (size_t)ny + (size_t)(int)((s->x[3 * i + 1] - sp->y0) / cy)] = 1;
+    for (size_t c = 0; c < nc; c++) {
+        const unsigned char *o = &occ[c * (size_t)ny];
+        int k = 0;
+        while (k < ny && !o[k])
+            k++;
+        if (k == ny) {
+            lim[c] = -INFINITY;
+        } else {
+            while (k + 1 < ny && (o[k + 1] || (k + 2 < ny && o[k + 2])))
+                k += o[k + 1] ? 1 : 2;
+            lim[c] = sp->y0 + (k + 1) * cy;
+        }
+        top[c] = -INFINITY;
+    }
+    for (int i = 0; i < np; i++)
+        if (s->type[i] == PT_FLUID) {
+            size_t c = SPLIT_COLUMN(i);
+            if (s->x[3 * i + 1] < lim[c])
+                top[c] = fmax(top[c], s->x[3 * i + 1]);
+        }
+    for (int kz = 0; kz < nz; kz++) /* erosion over the 3 (x 3) neighbourhood inside the grid */
+        for (int kx = 0; kx < nx; kx++) {
+            double m = INFINITY;
+            for (int dz = -1; dz <= 1; dz++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int jx = kx + dx, jz = kz + dz;
+                    if (jx >= 0 && jx < nx && jz >= 0 && jz < nz)
+                        m = fmin(m, top[(size_t)jz * nx + jx]);
+                }
+            ero[(size_t)kz * nx + kx] = m;
+        }
+    for (int kz = 0; kz < nz; kz++) /* 1-2-1 average, weights renormalised at the grid's edges */
+        for (int kx = 0; kx < nx; kx++) {
+            double sum = 0, wsum = 0;
+            for (int dz = -1; dz <= 1; dz++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int jx = kx + dx, jz = kz + dz;
+                    if (jx < 0 || jx >= nx || jz < 0 || jz >= nz)
+                        continue;
+                    double w = (dx ? 1 : 2) * (dz ? 1 : 2);
+                    sum += w * ero[(size_t)jz * nx + jx];
+                    wsum += w;
+                }
+            sp->eta[(size_t)kz * nx + kx] = sum / wsum; /* -inf if any is */
+        }
+    /* the amplitude a_c of each column's profile R0_c(y): from q, the least-squares ratio of
+     * max(P, 0) to R0_c over the column's fluid (about 1.2 at rest: R0 starts M l0 down),
+     * a_c = 1 for q >= SPLIT_Q_FULL, 0 for q <= SPLIT_Q_OFF, linear between.  Where the
+     * pressure is far below hydrostatic (the first steps from rest, a column in free fall)
+     * P - R would be clamped to 0 and R's exact gradient alone would hold the fluid up: there
+     * the split steps aside and the paper's gradient acts. */
+    double rg = p->rho * p->g, off = p->hydro_split * p->l0;
+    for (size_t c = 0; c < nc; c++)
+        spr[c] = srr[c] = 0;
+    for (int i = 0; i < np; i++)
+        if (s->type[i] == PT_FLUID) {
+            size_t c = SPLIT_COLUMN(i);
+            if (sp->eta[c] == -INFINITY)
+                continue;
+            double r0 = rg * split_ramp(sp->eta[c] - off - s->x[3 * i + 1], p->l0, 0);
+            spr[c] += fmax(P[i], 0) * r0;
+            srr[c] += r0 * r0;
+        }
+#undef SPLIT_COLUMN
+    for (size_t c = 0; c < nc; c++)
+        sp->amp[c] = srr[c] > 0 ? fmin(1, fmax(0, (spr[c] / srr[c] - SPLIT_Q_OFF) / (SPLIT_Q_FULL - SPLIT_Q_OFF))) : 0;
+    sp->on = 1;
+    return MF_OK;
+}
+
+/* hat weights of the two column centres around coordinate u (grid origin u0, n columns):
+ * first column k, weight of k + 1 t, dt/du; constant beyond the outer centres */
+static inline void split_hat(double u, double u0, double b, int n, int *k, double *t, double *dt)
+{
+    double f = (u - u0) / b - 0.5;
+    *k = (int)floor(f);
+    *t = f - *k, *dt = 1 / b;
+    if (n == 1 || f <= 0)
+        *k = 0, *t = 0, *dt = 0;
+    else if (*k >= n - 1)
+        *k = n - 2, *t = 1, *dt = 0;
+}
+
+/* R at x and, if g, its gradient; R is the hat-weighted blend of the columns' profiles
+ * rho g ramp(eta_c - M l0 - y), 0 for a column without surface. */
+static double split_ref(const mps_sys *s, const double *x, double g[3])
+{
+    const mps_params *p = &s->par;
+    const mps_split *sp = &s->split;
+    int kx, kz;
+    double tx, dtx, tz = 0, dtz = 0, R = 0, rg = p->rho * p->g, off = p->hydro_split * p->l0;
+    split_hat(x[0], sp->x0, sp->b, sp->nx, &kx, &tx, &dtx);
+    if (p->dim == 3)
+        split_hat(x[2], sp->z0, sp->b, sp->nz, &kz, &tz, &dtz);
+    else
+        kz = 0;
+    if (g)
+        g[0] = g[1] = g[2] = 0;
+    for (int cz = 0; cz < (p->dim == 3 && sp->nz > 1 ? 2 : 1); cz++)
+        for (int cx = 0; cx < (sp->nx > 1 ? 2 : 1); cx++) {
+            size_t c = (size_t)(kz + cz) * sp->nx + kx + cx;
+            double eta = sp->eta[c], a = sp->amp[c];
+            if (eta == -INFINITY || a == 0)
+                continue;
+            double wx = cx ? tx : 1 - tx, wz = p->dim == 3 ? (cz ? tz : 1 - tz) : 1;
+            double u = eta - off - x[1], r = a * rg * split_ramp(u, p->l0, 0);
+            R += wx * wz * r;
+            if (g) {
+                g[0] += (cx ? dtx : -dtx) * wz * r;
+                g[1] -= wx * wz * a * rg * split_ramp(u, p->l0, 1);
+                if (p->dim == 3)
+                    g[2] += wx * (cz ? dtz : -dtz) * r;
+            }
+        }
+    return R;
+}
+
+/* R at the live particles' positions, the columns' amplitudes from the last total pressure
+ * P; R = 0 everywhere when the split is off.  *on: whether R is in use. */
+static mf_status split_eval(mps_sys *s, const double *P, int *on, mf_err *e)
+{
+    double *R = s->split.R;
+    *on = 0;
+    if (!(s->par.hydro_split > 0) || !R)
+        return MF_OK;
+    MF_CHECK(e, split_field(s, P, e));
+    *on = s->split.on;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++)
+        R[i] = *on && s->need[i] && LIVE(s->type[i]) ? split_ref(s, &s->x[3 * i], NULL) : 0;
+    return MF_OK;
+}
+
+/* The pressure model's acceleration -<grad P>_i / rho, eq. 4 (sum form) or the classic
+ * P_j - P_min form, of every fluid particle into acc, from P[] at the current positions;
+ * returns the largest |a|. */
+static double accel_model(const mps_sys *s, const double *P, double *acc)
 {
     const mps_params *p = &s->par;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
-    const int split = p->hydro_split > 0;
-    const double h = split ? split_level(s) : 0, rg = p->rho * p->g, bl = p->l0; /* R's ramp: C1 over h +- l0 */
     double cg = dim / p->n0, amax = 0;
-#define P_EFF(P) (p->clamp_neg && (P) < 0 ? 0.0 : (P))
-#define R_OF(k) (split ? rg * split_ramp(h - s->x[3 * (k) + 1], bl, 0) : 0.0)
 #pragma omp parallel for schedule(static) reduction(max : amax)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
-        double g[3] = {0, 0, 0}, r[3], pi = P_EFF(P[i] - R_OF(i)), pmin = pi;
+        double g[3] = {0, 0, 0}, r[3], pi = clampv(p, P[i]), pmin = pi;
         if (p->grad == GRAD_MIN)
             for (int k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
-                if (LIVE(s->type[j]) && P_EFF(P[j] - R_OF(j)) < pmin &&
+                if (LIVE(s->type[j]) && clampv(p, P[j]) < pmin &&
                     mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
-                    pmin = P_EFF(P[j] - R_OF(j));
+                    pmin = clampv(p, P[j]);
             }
         for (int k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
@@ -597,47 +768,103 @@ double mps_pressure_accel(const mps_sys *s, const double *P, double *acc)
             double w = mps_w(d, p->re_n);
             if (w == 0 || d == 0)
                 continue;
-            double ph = p->grad == GRAD_SUM ? P_EFF(P[j] - R_OF(j)) + pi : P_EFF(P[j] - R_OF(j)) - pmin;
+            double ph = p->grad == GRAD_SUM ? clampv(p, P[j]) + pi : clampv(p, P[j]) - pmin;
             for (int q = 0; q < dim; q++)
                 g[q] += ph * r[q] / (d * d) * w;
         }
         double a2 = 0;
         for (int q = 0; q < 3; q++) {
             double a = q < dim ? -cg * g[q] / p->rho : 0;
-            if (q == 1 && split)
-                a += p->g * split_ramp(h - s->x[3 * i + 1], bl, 1); /* -grad R / rho */
             acc[3 * i + q] = a;
             a2 += a * a;
         }
         amax = a2 > amax ? a2 : amax;
     }
-#undef P_EFF
-#undef R_OF
+    return sqrt(amax);
+}
+
+/* The split's predictor: R from the positions and the last total pressure, and its exact
+ * acceleration -grad R / rho (kept in split.ga) applied to the fluid before the PPE, which
+ * then solves for the rest, P' = P - R.  *on: whether the split is in use this step. */
+static mf_status split_predict(mps_sys *s, double dt, int *on, mf_err *e)
+{
+    MF_CHECK(e, split_eval(s, s->p, on, e));
+    if (!*on)
+        return MF_OK;
+    const mps_params *p = &s->par;
+    double *ga = s->split.ga;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < s->np; i++) {
+        double gr[3] = {0, 0, 0};
+        if (s->type[i] == PT_FLUID)
+            split_ref(s, &s->x[3 * i], gr);
+        for (int q = 0; q < 3; q++) {
+            ga[3 * i + q] = -gr[q] / p->rho;
+            if (q < p->dim && s->type[i] == PT_FLUID) {
+                s->v[3 * i + q] += dt * ga[3 * i + q];
+                s->x[3 * i + q] += dt * dt * ga[3 * i + q];
+            }
+        }
+    }
+    return MF_OK;
+}
+
+/* The pressure acceleration a_i = -<grad P>_i / rho of every fluid particle, from the total
+ * pressures P[] at the current positions: the gradient model on P, or with the hydrostatic
+ * split the model on P - R plus the exact -grad R / rho (what one step applies in its
+ * predictor and correction together).  Returns the largest |a|. */
+double mps_pressure_accel(mps_sys *s, const double *P, double *acc, mf_err *e)
+{
+    int on;
+    if (split_eval(s, P, &on, e))
+        return -1;
+    if (!on)
+        return accel_model(s, P, acc);
+    double *Pn = s->tmp, amax = 0; /* the reorder buffer is free between steps */
+    for (int i = 0; i < s->np; i++)
+        Pn[i] = P[i] - s->split.R[i];
+    accel_model(s, Pn, acc);
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        double gr[3], a2 = 0;
+        split_ref(s, &s->x[3 * i], gr);
+        for (int q = 0; q < s->par.dim; q++) {
+            acc[3 * i + q] -= gr[q] / s->par.rho;
+            a2 += acc[3 * i + q] * acc[3 * i + q];
+        }
+        amax = fmax(amax, a2);
+    }
     return sqrt(amax);
 }
 
 /* Step 3: V = V* + dt a, r = r* + dt^2 a + dr.  Applied only once every gradient is known:
  * neighbours are read at r*. */
-static void correct(mps_sys *s, double dt, mps_step_stats *stt)
+static void correct(mps_sys *s, double dt, int split, mps_step_stats *stt)
 {
     const mps_params *p = &s->par;
     int dim = p->dim;
-    double vmax = 0;
-    stt->amax = mps_pressure_accel(s, s->p, s->acc);
+    double vmax = 0, amax = 0;
+    accel_model(s, s->p, s->acc);
     int useds = p->shift > 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax)
+    const double *ga = split ? s->split.ga : NULL; /* the predictor's part, for the statistics */
+#pragma omp parallel for schedule(static) reduction(max : vmax, amax)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
-        double v2 = 0;
+        double v2 = 0, a2 = 0;
         for (int q = 0; q < dim; q++) {
+            double a = s->acc[3 * i + q] + (ga ? ga[3 * i + q] : 0.0);
             s->v[3 * i + q] += dt * s->acc[3 * i + q];
             s->x[3 * i + q] += dt * dt * s->acc[3 * i + q] + (useds ? s->ds[3 * i + q] : 0.0);
             v2 += s->v[3 * i + q] * s->v[3 * i + q];
+            a2 += a * a;
         }
         vmax = v2 > vmax ? v2 : vmax;
+        amax = a2 > amax ? a2 : amax;
     }
     stt->vmax = sqrt(vmax);
+    stt->amax = sqrt(amax); /* the whole pressure acceleration: the adaptive step's limit */
 }
 
 /* The hard wall limit: fluid particle i at tank-frame X lies beyond the inner surface of a
@@ -738,7 +965,9 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
         MF_CHECK(e, rebuild(s, e));
         stt->rebuilt = 1;
     }
-    /* 2. pressure: n*, free surface, PPE */
+    int split;
+    MF_CHECK(e, split_predict(s, dt, &split, e));
+    /* 2. pressure: n*, free surface, PPE (for P - R with the split) */
     density_and_surface(s);
     if (p->shift > 0)
         shift_surface(s);
@@ -755,7 +984,10 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
     }
     stt->nsurface = nsurf;
     /* 3. correction */
-    correct(s, dt, stt);
+    correct(s, dt, split, stt);
+    if (split)
+        for (int i = 0; i < s->np; i++)
+            s->p[i] += s->split.R[i];
     MF_CHECK(e, guards(s, mo, t + dt, stt, e));
     return MF_OK;
 }

@@ -33,9 +33,9 @@ typedef struct mps_params {
     int grad;                     /* GRAD_SUM or GRAD_MIN */
     int clamp_neg;                /* gradient of max(P, 0) */
     int wall_limit;               /* walls' inner surfaces are a hard limit for fluid */
-    double hydro_split;           /* > 0: gradient of P - R plus the exact gradient of R, R
-                                   * hydrostatic below this many l0 under the lowest top of
-                                   * the fluid's columns */
+    double hydro_split;           /* > 0: R, hydrostatic below this many l0 under the local top
+                                   * of the fluid, applied exactly; the PPE and the gradient
+                                   * model see P - R (mps_split) */
     double ppe_tol;
     int ppe_maxit, precond;
     double skin;                  /* Verlet skin, m */
@@ -55,6 +55,23 @@ typedef struct mps_step_stats {
     double vmax, amax;            /* largest fluid speed (m/s) and pressure acceleration (m/s^2) */
 } mps_step_stats;
 
+/* The hydrostatic split's reference R = a_c rho g ramp(eta(x, z) - M l0 - y) (earth frame, y
+ * up): eta is the top of the fluid in columns b wide, smoothed, a_c each column's amplitude
+ * from the last total pressure.  Rebuilt at the start of every step from the positions and
+ * that pressure, so it is no state of its own (a checkpoint restores it exactly).  The step
+ * applies -grad R / rho before the PPE, which then solves for P - R. */
+typedef struct mps_split {
+    int on, nx, nz, ny;           /* columns in x and z; l0 cells per column for the stacking */
+    double x0, z0, y0, b;         /* low corner of the column grid, column width (m) */
+    double *eta;                  /* [nz][nx] smoothed top, -inf: no surface (R = 0) */
+    double *amp;                  /* [nz][nx] each column's amplitude a_c in [0, 1] */
+    double *w;                    /* [5 nz nx] work: raw top, stacking limit, eroded, fit sums */
+    unsigned char *occ;           /* [nz][nx][ny] occupied cells */
+    size_t ccap, ocap;
+    double *R;                    /* [np] R at every live particle, Pa */
+    double *ga;                   /* [np][3] -grad R / rho at the fluid particles, m/s^2 */
+} mps_split;
+
 typedef struct mps_sys {
     mps_params par;
     int np, nescaped;
@@ -71,6 +88,7 @@ typedef struct mps_sys {
     size_t scap;
     ppe_sys ppe;
     int built;
+    mps_split split;
 } mps_sys;
 
 /* Kernel of Zhang, Wan & Hino (2014), method.md section 1: W = re / (0.85 r + 0.15 re) - 1. */
@@ -104,6 +122,6 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
  * form; with the hydrostatic split when mps.hydrostatic_split > 0) into acc[3 np], from
  * pressures P[np] at the current positions and the neighbour lists of the last step.
  * Returns the largest magnitude. */
-double mps_pressure_accel(const mps_sys *s, const double *P, double *acc);
+double mps_pressure_accel(mps_sys *s, const double *P, double *acc, mf_err *e);
 
 #endif

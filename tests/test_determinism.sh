@@ -24,3 +24,9 @@ $BIN/mpsfem-pre cases/tank2d_rigid.spec -o "$TMP/t2.h5" -q --set fluid.spacing=0
 S="--set time.end=0.03 --set time.snapshot_interval=0.01"
 run "$TMP/t2.h5" "$TMP/d" 2 $S; run "$TMP/t2.h5" "$TMP/e" 1 $S
 same "rolling tank: 1 and 2 threads, bitwise identical" "$TMP/d" "$TMP/e"
+# the hydrostatic split (column surface, amplitudes from the last pressure, predictor) and
+# shifting on the deep sloshing tank
+$BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q --set mps.hydrostatic_split=2 --set mps.shifting=0.02
+S="--set time.end=0.05 --set time.snapshot_interval=0.025"
+run "$TMP/sd.h5" "$TMP/f" 2 $S; run "$TMP/sd.h5" "$TMP/g" 1 $S
+same "hydrostatic split: 1 and 2 threads, bitwise identical" "$TMP/f" "$TMP/g"

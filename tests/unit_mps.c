@@ -180,16 +180,16 @@ static double wave_kept(const char *path, double re_lap, double jitter)
  * hydrostatic pressure, the pressure acceleration should cancel gravity.  The sum form's
  * zeroth-order term 2 P_i sum_j (r_ij / r_ij^2) W_ij makes an error proportional to the
  * absolute pressure; the split leaves it only the pressure above the reference level.
- * This checks the force for a given pressure only: in a run the split leaves the PPE's
- * pressure level unpinned (the hydrostatic column reads 8 % low, cases/README.md).
+ * This checks the force for a given pressure only; what a run's pressures read is in
+ * make verify and cases/README.md.
  * Returns the rms of |a - g e_y| over the fluid deeper than 5 l0 and 3 l0 off the walls. */
 static double hydrostatic_accel_error(double split)
 {
     char sp[64];
     snprintf(sp, sizeof sp, "mps.hydrostatic_split=%g", split);
-    char *sets[] = {"fluid.viscosity=0", "mps.collision_distance=0", sp};
+    char *sets[] = {"fluid.viscosity=0", "mps.collision_distance=0", "mps.shifting=0.02", sp};
     scene sc;
-    if (setup(&sc, "cases/hydrostatic2d.spec", 3, sets))
+    if (setup(&sc, "cases/hydrostatic2d.spec", 4, sets))
         return -1;
     mps_sys *s = &sc.s;
     double l0 = s->par.l0, h = 0, W = 0, g = s->par.g, rho = s->par.rho;
@@ -210,17 +210,16 @@ static double hydrostatic_accel_error(double split)
             double y = s->x[3 * i + 1];
             P[i] = s->type[i] == PT_DUMMY ? 0 : rho * g * fmax(0, h - y);
         }
-        mps_pressure_accel(s, P, acc);
         double sum = 0;
-        int n = 0;
-        for (int i = 0; i < s->np; i++) {
+        int n = 0, ok = mps_pressure_accel(s, P, acc, &e) >= 0;
+        for (int i = 0; ok && i < s->np; i++) {
             double x = s->x[3 * i], y = s->x[3 * i + 1];
             if (s->type[i] != PT_FLUID || y > h - 5 * l0 || y < 3 * l0 || x < 3 * l0 || x > W - 3 * l0)
                 continue;
             sum += acc[3 * i] * acc[3 * i] + (acc[3 * i + 1] - g) * (acc[3 * i + 1] - g);
             n++;
         }
-        err = n ? sqrt(sum / n) : -1;
+        err = ok && n ? sqrt(sum / n) : -1;
     }
     free(P);
     free(acc);
