@@ -725,18 +725,26 @@ static double split_ref(const mps_sys *s, const double *x, double g[3])
 }
 
 /* R at the live particles' positions, the columns' amplitudes from the last total pressure
- * P; R = 0 everywhere when the split is off.  *on: whether R is in use. */
+ * P, and -grad R / rho at the fluid particles into split.ga; R = 0 everywhere when the
+ * split is off.  *on: whether R is in use. */
 static mf_status split_eval(mps_sys *s, const double *P, int *on, mf_err *e)
 {
-    double *R = s->split.R;
+    double *R = s->split.R, *ga = s->split.ga;
     *on = 0;
     if (!(s->par.hydro_split > 0) || !R)
         return MF_OK;
     MF_CHECK(e, split_field(s, P, e));
-    *on = s->split.on;
+    if (!(*on = s->split.on))
+        return MF_OK;
+    const double rho = s->par.rho;
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < s->np; i++)
-        R[i] = *on && s->need[i] && LIVE(s->type[i]) ? split_ref(s, &s->x[3 * i], NULL) : 0;
+    for (int i = 0; i < s->np; i++) {
+        double gr[3] = {0, 0, 0};
+        int fl = s->type[i] == PT_FLUID;
+        R[i] = s->need[i] && LIVE(s->type[i]) ? split_ref(s, &s->x[3 * i], fl ? gr : NULL) : 0;
+        for (int q = 0; q < 3; q++)
+            ga[3 * i + q] = -gr[q] / rho;
+    }
     return MF_OK;
 }
 
@@ -784,28 +792,22 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
 }
 
 /* The split's predictor: R from the positions and the last total pressure, and its exact
- * acceleration -grad R / rho (kept in split.ga) applied to the fluid before the PPE, which
- * then solves for the rest, P' = P - R.  *on: whether the split is in use this step. */
+ * acceleration -grad R / rho applied to the fluid before the PPE, which then solves for the
+ * rest, P' = P - R.  *on: whether the split is in use this step. */
 static mf_status split_predict(mps_sys *s, double dt, int *on, mf_err *e)
 {
     MF_CHECK(e, split_eval(s, s->p, on, e));
     if (!*on)
         return MF_OK;
-    const mps_params *p = &s->par;
-    double *ga = s->split.ga;
+    const double *ga = s->split.ga;
+    const int dim = s->par.dim;
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < s->np; i++) {
-        double gr[3] = {0, 0, 0};
+    for (int i = 0; i < s->np; i++)
         if (s->type[i] == PT_FLUID)
-            split_ref(s, &s->x[3 * i], gr);
-        for (int q = 0; q < 3; q++) {
-            ga[3 * i + q] = -gr[q] / p->rho;
-            if (q < p->dim && s->type[i] == PT_FLUID) {
+            for (int q = 0; q < dim; q++) {
                 s->v[3 * i + q] += dt * ga[3 * i + q];
                 s->x[3 * i + q] += dt * dt * ga[3 * i + q];
             }
-        }
-    }
     return MF_OK;
 }
 
@@ -827,10 +829,9 @@ double mps_pressure_accel(mps_sys *s, const double *P, double *acc, mf_err *e)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
-        double gr[3], a2 = 0;
-        split_ref(s, &s->x[3 * i], gr);
+        double a2 = 0;
         for (int q = 0; q < s->par.dim; q++) {
-            acc[3 * i + q] -= gr[q] / s->par.rho;
+            acc[3 * i + q] += s->split.ga[3 * i + q];
             a2 += acc[3 * i + q] * acc[3 * i + q];
         }
         amax = fmax(amax, a2);
