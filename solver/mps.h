@@ -115,13 +115,16 @@ void mps_place_walls(mps_sys *s, const motion *mo, double t);
  * MF_EINPUT when the restored state is not in the cell order of xb (not a checkpoint). */
 mf_status mps_relist(mps_sys *s, mf_err *e);
 
-/* Advance from t to t + dt. */
+/* Advance from t to t + dt: viscosity and gravity, move; with the hydrostatic split its
+ * exact -grad R / rho (mps_split); number density, free surface, shifting, the PPE (for
+ * P - R with the split); the pressure correction; the guards.  Numerical failures and a
+ * split that cannot be built return an error naming the cause. */
 mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *st, mf_err *e);
 
 /* The pressure acceleration -<grad P>_i / rho of every fluid particle (eq. 4, or the min
  * form; with the hydrostatic split when mps.hydrostatic_split > 0) into acc[3 np], from
  * pressures P[np] at the current positions and the neighbour lists of the last step.
- * Returns the largest magnitude. */
+ * Returns the largest magnitude, -1 with e set if the split cannot be built. */
 double mps_pressure_accel(mps_sys *s, const double *P, double *acc, mf_err *e);
 
 #endif
