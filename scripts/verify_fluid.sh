@@ -8,7 +8,9 @@
 #    window only; floor force on the column = weight within 2 % (the bound), the
 #    force of the solver's own pressure-gradient terms between fluid and floor particles.
 #  - dam break front within 10 % of Martin & Moyce over the table's range: their measured
-#    front scatters by several % and the first rows depend on the release.
+#    front scatters by several % and the first rows depend on the release.  Their residual
+#    column height at the back wall (Table 6) is reported beside it (3.3 % at most today,
+#    while the front leads by up to 17 %: the bulk collapses as measured, the tip runs ahead).
 #  - sloshing period (deep tank) within 3 % of linear theory (the bound), from the mode-1 part of
 #    the surface profile in the snapshots (a single wave probe is noisier: reported only).
 #  - no leaks: no fluid particle more than half a spacing beyond a wall's inner surface.

@@ -6,7 +6,8 @@ lines with the measured numbers.  Run with Debian's /usr/bin/python3 (python3-h5
   hydro RUNDIR H L T0 TOL_L2 TOL_F   column at rest: over snapshots with t >= T0, the sensor pressure
                                       (probe estimator on a grid) against rho g (H - y) (relative L2
                                       error) and the floor's force on the fluid against the weight
-  dambreak RUNDIR A TOL               surge front x(t) / a against Martin & Moyce Table 2
+  dambreak RUNDIR A TOL               surge front x(t) / a against Martin & Moyce Table 2 (asserted) and the
+                                      residual column height against their Table 6 (reported)
   slosh RUNDIR T1 TOL T0 L            first-mode period after T0 (mode-1 surface amplitude from the
                                       snapshots, damped-sine fit) against T1; L = tank length
   contained RUNDIR X0 X1 Y0 MARGIN    every fluid particle of every snapshot within the tank
@@ -134,12 +135,31 @@ def dambreak(run, a, tol):
         if line.startswith("surge,"):
             _, T, Z = line.strip().split(",")
             ref.append((float(T), float(Z)))
-    ts, zs = [], []
+    href = []
+    for line in open(sys.path[0] + "/../../shared/refdata/martin_moyce_1952.csv"):
+        if line.startswith("height,"):
+            _, tau, H = line.strip().split(",")
+            href.append((float(tau), float(H)))
+    ts, zs, taus, hs = [], [], [], []
     for t, x, v, p, ty, s in snaps(run):
         fl = ty == 0
         front = x[fl, 0].max()
         ts.append(t * math.sqrt(2 * G / a))
         zs.append(front / a)
+        # residual column (Martin & Moyce's Table 6): the highest fluid particle centre within
+        # one spacing of the back wall, as the front is the farthest centre
+        back = fl & (x[:, 0] < l0(x, ty))
+        taus.append(t * math.sqrt(G / a))
+        hs.append(x[back, 1].max() / (2 * a) if back.any() else 0.0)
+    hworst = 0.0
+    for tau, H in href:
+        if tau > taus[-1]:
+            continue
+        hi = float(np.interp(tau, taus, hs))
+        hworst = max(hworst, abs(hi / H - 1))
+        print("# dam break tau = %.2f: residual column H = %.3f (Martin & Moyce %.2f, %+.1f %%, reported)"
+              % (tau, hi, H, 100 * (hi / H - 1)))
+    print("# dam break: residual column height within %.1f %% of Martin & Moyce (reported)" % (100 * hworst))
     worst, rows = 0.0, 0
     for T, Z in ref:
         if T > ts[-1]:
