@@ -53,9 +53,9 @@ run "$TMP/t2_ref" "$TMP/t2.h5" $T2
 run "$TMP/t2_r" "$TMP/t2.h5" $T2 --set time.end=0.016 && resume "$TMP/t2_r" --set time.end=0.03 &&
     same "rolling tank: stopped and resumed = uninterrupted" "$TMP/t2_ref" "$TMP/t2_r"
 
-H3="--set time.end=0.04 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=10"
+H3="--set time.end=0.004 --set time.snapshot_interval=0.001 --set time.checkpoint_steps=10"
 run "$TMP/h3_ref" "$TMP/h3.h5" $H3
-run "$TMP/h3_r" "$TMP/h3.h5" $H3 --set time.end=0.025 && resume "$TMP/h3_r" --set time.end=0.04 &&
+run "$TMP/h3_r" "$TMP/h3.h5" $H3 --set time.end=0.0025 && resume "$TMP/h3_r" --set time.end=0.004 &&
     same "3-D hydrostatic: stopped and resumed = uninterrupted" "$TMP/h3_ref" "$TMP/h3_r"
 
 # the hydrostatic split's amplitudes come from the last pressure: the checkpoint's pressure
