@@ -12,6 +12,11 @@ lines with the measured numbers.  Run with Debian's /usr/bin/python3 (python3-h5
   slosh RUNDIR TOL T0 T1              first-mode period over T0..T1 (mode-1 surface amplitude from the
                                       snapshots, damped-sine fit) against linear theory on the model's
                                       effective geometry
+  release RUNDIR T TOL_P TOL_U        a column released from rest (the dam break's first steps), at the
+                                      snapshot nearest time T: the acting pressure against the exact
+                                      incompressible solution at t = 0+ (relative L2, asserted within
+                                      TOL_P) and the fluid's mean horizontal velocity against the exact
+                                      impulse (asserted within TOL_U)
   contained RUNDIR X0 X1 Y0 MARGIN    every fluid particle of every snapshot within the tank
 """
 import glob
@@ -256,6 +261,67 @@ def slosh(run, tol, t0, t1):
            "%+.2f %%" % (100 * (T / T1 - 1)))
 
 
+def release_exact(x, y, a, H, nterms=400):
+    """The pressure p and horizontal acceleration a_x at t = 0+ of a column 0 <= x <= a, 0 <= y <= H,
+    released from rest (back wall x = 0 and floor y = 0 rigid, face x = a and top y = H free).
+    At t = 0+ the flow is at rest and incompressible, so p = rho g (H - y) + p~ with p~ harmonic,
+    p~ = -rho g (H - y) on the face, p~ = 0 on the top, dp~/dn = 0 on the floor and the back wall:
+    p~ = -(2 rho g / H) sum_n cos(k_n y) cosh(k_n x) / (k_n^2 cosh(k_n a)), k_n = (2n - 1) pi / (2H),
+    a_x = -(1/rho) dp/dx (on the face (2 g / pi) ln cot(pi y / 4H) for a deep column: the log
+    singularity at the toe).  Valid inside the column only (x <= a); the truncation error is
+    below 2 rho g H / (pi^2 nterms) (0.6 Pa here)."""
+    k = (2 * np.arange(1, nterms + 1) - 1) * np.pi / (2 * H)
+    x, y = np.asarray(x, float)[:, None], np.asarray(y, float)[:, None]
+    # cosh(k x) / cosh(k a) and sinh(k x) / cosh(k a) without overflow
+    e1, e2 = np.exp(k * (x - a)), np.exp(-2 * k * x)
+    den = 1 + np.exp(-2 * k * a)
+    ch, sh = e1 * (1 + e2) / den, e1 * (1 - e2) / den
+    c = np.cos(k * y)
+    p = RHO * G * (H - y[:, 0]) - (2 * RHO * G / H) * (c * ch / k**2).sum(axis=1)
+    ax = (2 * G / H) * (c * sh / k).sum(axis=1)
+    return p, ax
+
+
+def release(run, t_check, tol_p, tol_u):
+    """The dam break's first steps against the exact t = 0+ solution (release_exact), at the
+    snapshot nearest t_check (a few ms: the flow has moved far less than a spacing, so the
+    t = 0+ field still holds to O(g t^2 / H)).
+    Asserted:
+      - the acting pressure (max(P, 0) under clamp_negative) of the fluid particles against
+        the exact p: relative L2 error < tol_p;
+      - the fluid's mean horizontal velocity against t times the exact mean a_x (the impulse
+        of the back wall's pressure): relative error < tol_u."""
+    spec = run_spec(run)
+    if float(spec.get("mps.hydrostatic_split", "0")) != 0:
+        report(False, "release: the run has no hydrostatic split", "mps.hydrostatic_split = " +
+               spec["mps.hydrostatic_split"] + " (the snapshots' P is then P - R's model, not the acting pressure)")
+        return
+    lo, hi = (np.array(spec["fill." + k].split(), float) for k in ("min", "max"))
+    a, H = hi[0] - lo[0], hi[1] - lo[1]
+    clamp = spec.get("mps.clamp_negative", "yes") == "yes"
+    best = None
+    for t, x, v, p, ty, s in snaps(run):
+        if t > 0 and (best is None or abs(t - t_check) < abs(best[0] - t_check)):
+            best = (t, x, v, p, ty)
+    if best is None:
+        report(False, "release: a snapshot after the start", "none in " + run)
+        return
+    t, x, v, p, ty = best
+    fl = ty == 0
+    inside = fl & (x[:, 0] - lo[0] <= a)  # the exact field is defined inside the column only
+    pe, _ = release_exact(x[inside, 0] - lo[0], x[inside, 1] - lo[1], a, H)
+    pa = np.maximum(p[inside], 0) if clamp else p[inside]
+    l2 = math.sqrt(((pa - pe) ** 2).sum() / (pe**2).sum())
+    _, axe = release_exact(np.minimum(x[fl, 0] - lo[0], a), x[fl, 1] - lo[1], a, H)
+    du = v[fl, 0].mean() / (t * axe.mean()) - 1
+    print("# release t = %.4f s: pressure L2 error %.2f %% (%d particles, exact peak %.0f Pa); "
+          "mean horizontal velocity %+.2f %% of the exact impulse" % (t, 100 * l2, inside.sum(), pe.max(), 100 * du))
+    report(l2 < tol_p, "released column: pressure within %g %% (L2) of the exact t = 0+ field" % (100 * tol_p),
+           "%.2f %%" % (100 * l2))
+    report(abs(du) < tol_u, "released column: mean horizontal velocity within %g %% of the exact impulse"
+           % (100 * tol_u), "%+.2f %%" % (100 * du))
+
+
 def contained(run, x0, x1, y0, margin):
     worst, n, count0, same = 0.0, 0, None, True
     for t, x, v, p, ty, s in snaps(run):
@@ -282,5 +348,7 @@ if __name__ == "__main__":
         dambreak(args[0], *map(float, args[1:]))
     elif mode == "slosh":
         slosh(args[0], *map(float, args[1:]))
+    elif mode == "release":
+        release(args[0], *map(float, args[1:]))
     elif mode == "contained":
         contained(args[0], *map(float, args[1:]))

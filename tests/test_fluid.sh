@@ -11,6 +11,15 @@
 #    the table gives two digits (up to 1.3 % at H = 0.39) and its runs scatter by a few %.
 #    The surge front (their Table 2) is reported here; `make verify` asserts it within 10 %,
 #    which the paper's scheme does not meet (issue 3; cases/README.md, "Session 6").
+#  - dam break, its first 2 ms (20 steps of 1e-4 s) against the exact incompressible field of
+#    a column released from rest (a Fourier series; tests/fluid_check.py release_exact): the
+#    acting pressure within 3 % (relative L2) and the fluid's mean horizontal velocity within
+#    5 % of the exact impulse.  MPS puts P = 0 on the outermost particles, half a spacing
+#    inside the free faces, a first-order error of about l0 / a = 3.3 % at 30 layers, and its
+#    first step from rest comes out 25 % low (the divergence and Laplacian models are not one
+#    operator), which the mixed source's density term makes up within about 10 steps: the
+#    impulse carries that deficit.  Measured at 15 / 30 / 60 layers: pressure 4.3 / 1.8 /
+#    1.4 %, impulse -8.2 / -2.8 / -1.5 %: converging.
 #  - sloshing period (deep tank) within 3 % of linear theory (the issue's bound) on the
 #    particle model's effective tank length and mean depth, from the mode-1 part of the
 #    surface profile in the snapshots over the first two periods (a single wave probe is
@@ -33,6 +42,9 @@ $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.
     2>"$TMP/err" || ko "dam-break run" "$(cat "$TMP/err")"
 $PY $C dambreak "$TMP/d" 0.05715 0 0.05 || ko "dam-break check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/d" 0 0.3192 0 0.001 || ko "dam-break containment check" "fluid_check.py exit $?"
+$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 2 --quiet --set time.end=0.002 --set time.adaptive=no \
+    --set time.snapshot_interval=0.001 2>"$TMP/err" || ko "dam-break release run" "$(cat "$TMP/err")"
+$PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_check.py exit $?"
 
 # The period is asserted on the deep tank (slosh2d_deep: h = 0.3556 m, released at rest from the
 # first mode's cosine surface, A = 46 mm = 3.9 l0, a k = 0.16, 30 layers), over its first two
