@@ -1,5 +1,6 @@
 /* nbr.c - cell lists, cell ordering and Verlet neighbour lists.  See nbr.h. */
 #include "nbr.h"
+#include "sched.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -115,7 +116,7 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
     double c2 = cutoff * cutoff;
     int dim = l->dim;
     /* pass 1: counts */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for MF_UNEVEN
     for (int i = 0; i < np; i++) {
         int cnt = 0;
         if (need[i]) {
@@ -140,7 +141,7 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         return MF_ERR(e, MF_ENOMEM, "out of memory for %d neighbour pairs", start[np]);
     int *idx = l->idx;
     /* pass 2: fill, in the same order */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for MF_UNEVEN
     for (int i = 0; i < np; i++) {
         if (!need[i])
             continue;

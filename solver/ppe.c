@@ -1,5 +1,6 @@
 /* ppe.c - CSR storage and deterministic PCG.  See ppe.h. */
 #include "ppe.h"
+#include "sched.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -47,7 +48,7 @@ void ppe_matvec(const ppe_sys *s, const double *x, double *y)
 {
     const int *rp = s->rowptr, *col = s->col;
     const double *val = s->val;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for MF_UNEVEN
     for (int i = 0; i < s->n; i++) {
         double acc = 0;
         for (int k = rp[i]; k < rp[i + 1]; k++)
