@@ -1,7 +1,6 @@
 /* mps.c - MPS operators and the semi-implicit time step.  See mps.h; equations are those of
  * ../shared/method.md section 1 (paper eqs. 4-10). */
 #include "mps.h"
-#include "sched.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -213,7 +212,7 @@ static mf_status short_list(mps_sys *s, mf_err *e)
     if (!ss)
         return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
     s->sstart = ss;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int cnt = 0;
         double r[3];
@@ -233,7 +232,7 @@ static mf_status short_list(mps_sys *s, mf_err *e)
         s->scap = cap;
     }
     int *si = s->sidx;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int kk = ss[i];
         double r[3];
@@ -312,7 +311,7 @@ static void explicit_accel(mps_sys *s)
     const mps_params *p = &s->par;
     const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
     double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
@@ -341,7 +340,7 @@ static void collisions(mps_sys *s, double dt)
         return;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         double d[3] = {0, 0, 0}, r[3];
         if (s->type[i] == PT_FLUID)
@@ -384,7 +383,7 @@ static void density_and_surface(mps_sys *s)
     const mps_params *p = &s->par;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cs = -p->shift * p->l0 * p->l0 * dim / p->n0;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (!s->need[i] || !LIVE(s->type[i])) {
             s->n[i] = 0;
@@ -433,7 +432,7 @@ static void shift_surface(mps_sys *s)
     const mps_params *p = &s->par;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim;
     double cap = MPS_SHIFT_MAX * p->l0, re2 = p->re_n * p->re_n;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
@@ -469,7 +468,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
     int *rp = s->ppe.rowptr;
     /* pass 1: entries per row (diagonal + unknown neighbours within re_lap) */
     double re2 = p->re_lap * p->re_lap;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         if (s->row[i] < 0)
             continue;
@@ -493,7 +492,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
     double *val = s->ppe.val;
     double c = 2.0 * dim / (p->n0_lap * p->lambda);
     double cdiv = (1 - p->gamma) * p->rho / dt * dim / p->n0, cpc = p->gamma * p->rho / (dt * dt);
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int ri = s->row[i];
         if (ri < 0)
@@ -759,7 +758,7 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
     const mps_params *p = &s->par;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cg = dim / p->n0, amax = 0;
-#pragma omp parallel for MF_UNEVEN reduction(max : amax)
+#pragma omp parallel for schedule(static) reduction(max : amax)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;

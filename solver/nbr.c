@@ -1,6 +1,5 @@
 /* nbr.c - cell lists, cell ordering and Verlet neighbour lists.  See nbr.h. */
 #include "nbr.h"
-#include "sched.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -116,7 +115,7 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
     double c2 = cutoff * cutoff;
     int dim = l->dim;
     /* pass 1: counts */
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int cnt = 0;
         if (need[i]) {
@@ -141,7 +140,7 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         return MF_ERR(e, MF_ENOMEM, "out of memory for %d neighbour pairs", start[np]);
     int *idx = l->idx;
     /* pass 2: fill, in the same order */
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         if (!need[i])
             continue;

@@ -1,6 +1,5 @@
 /* ppe.c - CSR storage and deterministic PCG.  See ppe.h. */
 #include "ppe.h"
-#include "sched.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -48,7 +47,7 @@ void ppe_matvec(const ppe_sys *s, const double *x, double *y)
 {
     const int *rp = s->rowptr, *col = s->col;
     const double *val = s->val;
-#pragma omp parallel for MF_UNEVEN
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < s->n; i++) {
         double acc = 0;
         for (int k = rp[i]; k < rp[i + 1]; k++)
