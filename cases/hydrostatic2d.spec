@@ -31,7 +31,7 @@ type = wave
 position = 0.1 0
 
 [time]
-end = 1.0
+end = 2.0                  # s: the check averages over 1..2 s, after the start-up swings of the pressure level
 dt = 1e-4                  # s: the paper's step (measured stable with gradient = sum; see issue 3)
 output_interval = 0.005
 snapshot_interval = 0.1

@@ -466,7 +466,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n++ : -1;
     MF_CHECK(e, ppe_reserve(&s->ppe, n, 0, e));
     int *rp = s->ppe.rowptr;
-    /* pass 1: entries per row (diagonal + unknown neighbours within re_lap) */
+    /* pass 1: entries per row (diagonal + unknown neighbours within re_lap).  Filling rows
+     * sized by the Verlet list in one pass instead (tried) spreads the matrix over 1.7 times
+     * the memory, and the 3-D tank's matvec ran three times slower: the packed matrix is what
+     * stays in cache. */
     double re2 = p->re_lap * p->re_lap;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {

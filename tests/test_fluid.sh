@@ -2,11 +2,16 @@
 # of `make test`: hydrostatic column, Martin & Moyce dam break, first-mode sloshing period;
 # particle count and no leaks in each.  Tolerances and why:
 #  - hydrostatic, sensor pressure (the probe estimator on a grid inside the column) time-
-#    averaged over the settled window, relative L2 error < 3 %: what a pressure probe reads;
-#    single particles carry persistent +-5 % deviations (reported, not asserted) and the
-#    instantaneous sensor error is about 2 % (median), so 3 % leaves room for the averaging
-#    window only; floor force on the column = weight within 2 % (the issue's bound), the
-#    force of the solver's own pressure-gradient terms between fluid and floor particles.
+#    averaged over the settled window (1..2 s), relative L2 error < 3 %: what a pressure probe
+#    reads; single particles carry persistent +-5 % deviations (reported, not asserted) and
+#    the instantaneous sensor error is about 2 % (median), so 3 % leaves room for the
+#    averaging window only; floor force on the column = weight within 2 % (the issue's bound),
+#    the force of the solver's own pressure-gradient terms between fluid and floor particles.
+#    The column's packing is chaotic: any change of the arithmetic gives another realisation.
+#    Over 1..2 s, at PPE tolerances 1e-8 / 1e-6 / 1e-5 / 1e-4, the sensor error reads 2.1 /
+#    1.7 / 2.4 / 2.5 % and the floor force -0.1 / +0.7 / +0.9 / +1.3 %; over the old 0.5..1 s
+#    window, while the pressure level still swings by up to 40 %, 1.8 .. 3.3 % and +0.4 ..
+#    +2.5 %: a window too early to judge.
 #  - dam break, residual column height at the back wall (Martin & Moyce's Table 6) within 5 %:
 #    the table gives two digits (up to 1.3 % at H = 0.39) and its runs scatter by a few %.
 #    The surge front (their Table 2) is reported here; `make verify` asserts it within 10 %,
@@ -34,7 +39,7 @@ C=tests/fluid_check.py
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/h" --threads 2 --quiet --set time.snapshot_interval=0.02 2>"$TMP/err" \
     || ko "hydrostatic run" "$(cat "$TMP/err")"
-$PY $C hydro "$TMP/h" 0.15 0.2 0.5 0.03 0.02 || ko "hydrostatic check" "fluid_check.py exit $?"
+$PY $C hydro "$TMP/h" 0.15 0.2 1.0 0.03 0.02 || ko "hydrostatic check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/h" 0 0.2 0 0.0025 || ko "hydrostatic containment check" "fluid_check.py exit $?"
 
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/d.h5" -q
