@@ -76,8 +76,8 @@ demo: all
 bench: all
 	@sh scripts/bench.sh
 
-# the fluid checks of `make test` plus what is not met or only reported: the dam-break front
-# against Martin & Moyce (not met, issue 3), the paper's scheme on the deep tank, the shallow tank
+# the fluid checks of `make test` plus what is only reported: the paper's scheme on the deep
+# tank, the shallow tank
 verify: all
 	@sh scripts/verify_fluid.sh
 

@@ -1,24 +1,18 @@
 # verify_fluid.sh - `make verify`: the fluid checks of `make test` (tests/test_fluid.sh) and,
-# beside them, what is not met or only reported (issue 3; cases/README.md, "Session 6"):
-#  - the dam-break surge front within 10 % of Martin & Moyce's Table 2 over the table's range
-#    (asserted; not met: the paper's scheme leads by up to 17 %, converged in the spacing,
-#    while the residual column matches);
+# beside them, what is only reported (issue 3; cases/README.md):
 #  - the paper's own scheme (no hydrostatic split, no shifting) on the deep sloshing tank, at
 #    dt 2.5e-4 s (at the case's 5e-4 s it loses the tank after 1.3 s): reported;
 #  - the shallow slosh2d after its 1 deg roll pulse: a 2 mm wave (0.2 l0), below what the
 #    particles resolve (its period moves by +-6 % with any small change, "Session 4"): run for
 #    containment, its period reported.
+# (Until session 7 it also asserted the dam-break front within 10 % of Martin & Moyce, which
+# the front misses by up to 17 %; an independent solution of the same ideal problem misses it
+# by as much, so `make test` now asserts the front against that solution.)
 cd "$(dirname "$0")/.." && . tests/lib.sh
 PY=/usr/bin/python3
 C=tests/fluid_check.py
 
 sh tests/test_fluid.sh
-
-$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/d.h5" -q
-$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.2 --set time.snapshot_interval=0.005 \
-    2>"$TMP/err" || ko "dam-break run" "$(cat "$TMP/err")"
-$PY $C dambreak "$TMP/d" 0.05715 0.10 0.05 >"$TMP/db.out" || ko "dam-break check" "fluid_check.py exit $?: $(tail -1 "$TMP/db.out")"
-grep -E '^(PASS|FAIL) dam-break surge' "$TMP/db.out"
 
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sp.h5" -q --set mps.hydrostatic_split=0 --set mps.shifting=0
 $BIN/mpsfem-solver "$TMP/sp.h5" -o "$TMP/sp" --threads 2 --quiet --set time.dt_max=2.5e-4 2>"$TMP/err" \

@@ -6,9 +6,12 @@ lines with the measured numbers.  Run with Debian's /usr/bin/python3 (python3-h5
   hydro RUNDIR H L T0 TOL_L2 TOL_F   column at rest: over snapshots with t >= T0, the sensor pressure
                                       (probe estimator on a grid) against rho g (H - y) (relative L2
                                       error) and the floor's force on the fluid against the weight
-  dambreak RUNDIR A TOL HTOL          surge front x(t) / a against Martin & Moyce Table 2 (asserted within
-                                      TOL; TOL = 0: reported) and the residual column height against
-                                      their Table 6 (asserted within HTOL)
+  dambreak RUNDIR A TOL HTOL [RTOL]   surge front x(t) / a against Martin & Moyce Table 2 (asserted within
+                                      TOL; TOL = 0: reported), the residual column height against
+                                      their Table 6 (asserted within HTOL) and, with RTOL, the front
+                                      against an independent solution of the same ideal problem
+                                      (OpenFOAM interFoam, tests/data/dambreak_interfoam.csv) at
+                                      Table 2's times: asserted within RTOL
   slosh RUNDIR TOL T0 T1              first-mode period over T0..T1 (mode-1 surface amplitude from the
                                       snapshots, damped-sine fit) against linear theory on the model's
                                       effective geometry
@@ -137,9 +140,23 @@ def l0(x, ty):
 
 
 MM_CSV = sys.path[0] + "/data/martin_moyce_1952.csv"  # a copy of ../shared/refdata/martin_moyce_1952.csv
+OF_CSV = sys.path[0] + "/data/dambreak_interfoam.csv"  # scripts/ref_dambreak_openfoam.sh
 
 
-def dambreak(run, a, tol, htol):
+def interfoam_fronts():
+    """The finest reference runs of OF_CSV: {sigma: (t, x)} for the largest N."""
+    rows = [l for l in open(OF_CSV) if not l.startswith("#")]
+    head = rows[0].strip().split(",")
+    data = np.array([[float(v) for v in l.split(",")] for l in rows[1:]])
+    cols = {}
+    for k, name in enumerate(head[1:], 1):
+        n, sig = name[len("x_N"):].split("_s")
+        cols.setdefault(int(n), {})[sig] = k
+    n = max(cols)
+    return n, {sig: (data[:, 0], data[:, k]) for sig, k in cols[n].items()}
+
+
+def dambreak(run, a, tol, htol, rtol=0.0):
     tables = {"surge": [], "height": []}  # Table 2 (T, Z) and Table 6 (tau, H)
     for line in open(MM_CSV):
         name, *row = line.strip().split(",")
@@ -181,8 +198,27 @@ def dambreak(run, a, tol, htol):
         report(rows >= 10 and worst < tol, "dam-break surge front within %g %% of Martin & Moyce" % (100 * tol),
                "worst %.1f %% over %d rows" % (100 * worst, rows))
     else:
-        print("# dam break: surge front within %.1f %% of Martin & Moyce over %d rows (reported here; "
-              "`make verify` asserts 10 %%)" % (100 * worst, rows))
+        print("# dam break: surge front within %.1f %% of Martin & Moyce over %d rows (reported)" % (100 * worst, rows))
+    if rtol <= 0:
+        return
+    # the same ideal problem (instant release, 2-D) by finite volumes + VOF: without surface
+    # tension (as the MPS model) asserted, with water's reported
+    n, ofr = interfoam_fronts()
+    rworst, rrows = 0.0, 0
+    for T, Z in ref:
+        t = T / math.sqrt(2 * G / a)
+        if T > ts[-1] or t > ofr["0"][0][-1]:
+            continue
+        zi = float(np.interp(T, ts, zs))
+        z0 = float(np.interp(t, *ofr["0"])) / a
+        z7 = float(np.interp(t, *ofr["0.07"])) / a if "0.07" in ofr else float("nan")
+        rworst = max(rworst, abs(zi / z0 - 1))
+        rrows += 1
+        print("# dam break T = %.2f: Z = %.3f, interFoam (N = %d) %.3f without surface tension (%+.1f %%), "
+              "%.3f with; Martin & Moyce %.2f (interFoam %+.1f %%)"
+              % (T, zi, n, z0, 100 * (zi / z0 - 1), z7, Z, 100 * (z0 / Z - 1)))
+    report(rrows >= 10 and rworst < rtol, "dam-break surge front within %g %% of an independent solution "
+           "(interFoam, same ideal problem)" % (100 * rtol), "worst %.1f %% over %d rows" % (100 * rworst, rrows))
 
 
 def sine_fit(t, w, periods):

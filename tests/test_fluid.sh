@@ -14,8 +14,16 @@
 #    +2.5 %: a window too early to judge.
 #  - dam break, residual column height at the back wall (Martin & Moyce's Table 6) within 5 %:
 #    the table gives two digits (up to 1.3 % at H = 0.39) and its runs scatter by a few %.
-#    The surge front (their Table 2) is reported here; `make verify` asserts it within 10 %,
-#    which the paper's scheme does not meet (issue 3; cases/README.md, "Session 6").
+#  - dam break, surge front: against an independent solution of the same ideal problem
+#    (instant release, 2-D, no surface tension: OpenFOAM's interFoam, finite volumes with a
+#    VOF interface, N = 60 cells across the column; tests/data/dambreak_interfoam.csv from
+#    scripts/ref_dambreak_openfoam.sh; N = 30 differs by at most 0.65 %) at the times of Martin
+#    & Moyce's Table 2, within 4 %.
+#    Our front is the outermost particle centre, half a spacing behind the fluid's edge
+#    (l0 / 2a = 1.7 % of a: 1.5 % of Z at the first row), and the 30-layer front trails the
+#    60-layer one by up to 2 %.  Against Table 2 itself the front leads by up to 17 %, as
+#    does the independent solution (up to 20 %): that is the experiment's departure from an
+#    instant release (cases/README.md, "Session 7"), reported row by row.
 #  - dam break, its first 2 ms (20 steps of 1e-4 s) against the exact incompressible field of
 #    a column released from rest (a Fourier series; tests/fluid_check.py release_exact): the
 #    acting pressure within 3 % (relative L2) and the fluid's mean horizontal velocity within
@@ -45,7 +53,7 @@ $PY $C contained "$TMP/h" 0 0.2 0 0.0025 || ko "hydrostatic containment check" "
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/d.h5" -q
 $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.2 --set time.snapshot_interval=0.005 \
     2>"$TMP/err" || ko "dam-break run" "$(cat "$TMP/err")"
-$PY $C dambreak "$TMP/d" 0.05715 0 0.05 || ko "dam-break check" "fluid_check.py exit $?"
+$PY $C dambreak "$TMP/d" 0.05715 0 0.05 0.04 || ko "dam-break check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/d" 0 0.3192 0 0.001 || ko "dam-break containment check" "fluid_check.py exit $?"
 $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 2 --quiet --set time.end=0.002 --set time.adaptive=no \
     --set time.snapshot_interval=0.001 2>"$TMP/err" || ko "dam-break release run" "$(cat "$TMP/err")"
