@@ -1,6 +1,7 @@
 /* motion.c - tank motion laws.  See motion.h. */
 #define _POSIX_C_SOURCE 200809L
 #include "motion.h"
+#include "mtable.h"
 
 #include <errno.h>
 #include <math.h>
@@ -20,44 +21,33 @@ mf_status motion_init(motion *m, const mf_case *c, mf_err *e)
     m->T = c->period;
     if (m->type != MOTION_TABLE)
         return MF_OK;
-    FILE *f = fopen(c->motion_file, "r");
+    FILE *f = fopen(c->motion_file, "rb");
     if (!f)
         return MF_ERR(e, MF_EIO, "cannot read motion table %s: %s", c->motion_file, strerror(errno));
-    char line[1024];
-    int cap = 0, lineno = 0;
-    mf_status st = MF_OK;
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
-        if (line[0] == '#' || lineno == 1) /* header t,x,y,z,rx,ry,rz */
-            continue;
-        double r[7];
-        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r[0], &r[1], &r[2], &r[3], &r[4], &r[5], &r[6]) != 7) {
-            st = MF_ERR(e, MF_EINPUT, "%s:%d: expected 7 comma-separated numbers t,x,y,z,rx,ry,rz", c->motion_file, lineno);
-            break;
-        }
-        if (m->n && r[0] <= m->tab[7 * (m->n - 1)]) {
-            st = MF_ERR(e, MF_EINPUT, "%s:%d: time %g s does not increase", c->motion_file, lineno, r[0]);
-            break;
-        }
-        if (m->n == cap) {
-            cap = cap ? 2 * cap : 256;
-            double *t = realloc(m->tab, (size_t)cap * 7 * sizeof *t);
-            if (!t) {
-                st = MF_ERR(e, MF_ENOMEM, "out of memory reading %s", c->motion_file);
-                break;
-            }
-            m->tab = t;
-        }
-        for (int k = 4; k < 7; k++)
-            r[k] *= PI / 180;
-        memcpy(&m->tab[7 * m->n++], r, sizeof r);
+    size_t n = 0, cap = 1 << 16;
+    char *buf = malloc(cap);
+    while (buf && (n += fread(buf + n, 1, cap - n, f)) == cap) {
+        char *b = realloc(buf, cap *= 2);
+        if (!b)
+            free(buf);
+        buf = b;
     }
+    int bad = ferror(f);
     fclose(f);
-    if (!st && m->n < 2)
-        st = MF_ERR(e, MF_EINPUT, "%s: a motion table needs at least 2 rows", c->motion_file);
+    if (!buf)
+        return MF_ERR(e, MF_ENOMEM, "out of memory reading %s", c->motion_file);
+    if (bad) {
+        free(buf);
+        return MF_ERR(e, MF_EIO, "cannot read motion table %s", c->motion_file);
+    }
+    mtable t;
+    mf_status st = mtable_parse(c->motion_file, buf, n, &t, e);
+    free(buf);
     if (st)
-        motion_release(m);
-    return st;
+        return st;
+    m->n = t.n;
+    m->tab = t.tab;
+    return MF_OK;
 }
 
 void motion_release(motion *m)
