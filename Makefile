@@ -6,8 +6,14 @@
 CC      = gcc
 OPT     = -O2
 CFLAGS  = -std=c11 $(OPT) -g -Wall -Wextra -Werror -fopenmp
-CPPFLAGS = -Icommon -Isolver -Ipre -Ipost -I/usr/include/hdf5/serial -I/usr/include/suitesparse -MMD -MP
-LDLIBS  = -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5 -lcholmod -lm
+# HDF5 from its pkg-config file (Debian: hdf5-serial.pc); CHOLMOD from the standard include path
+# (<suitesparse/cholmod.h>) and -lcholmod: Debian 12's SuiteSparse 5.12 ships no .pc file.
+# Recursively expanded, so pkg-config is asked after `deps` has installed it.
+PKG_CONFIG ?= pkg-config
+HDF5_CFLAGS = $(shell $(PKG_CONFIG) --cflags hdf5)
+HDF5_LIBS   = $(shell $(PKG_CONFIG) --libs hdf5)
+CPPFLAGS = -Icommon -Isolver -Ipre -Ipost $(HDF5_CFLAGS) -MMD -MP
+LDLIBS  = $(HDF5_LIBS:-lhdf5=-lhdf5_hl -lhdf5) -lcholmod -lm
 LDFLAGS = -fopenmp
 BUILD   = build
 # `make Q=` shows the full compiler commands
@@ -25,15 +31,20 @@ UNIT_BIN   = $(patsubst tests/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
 PROGS = $(BIN)/mpsfem-pre $(BIN)/mpsfem-solver $(BIN)/mpsfem-post
 
-.PHONY: all deps test unit sanitize demo bench verify docs clean
+.PHONY: all deps deps-test test unit sanitize demo bench verify docs clean
 .DELETE_ON_ERROR:
 
-all: deps $(PROGS)
+all: $(PROGS)
 
+# Packages first, compiling after: every object waits for `deps` (order-only).  Sub-makes that
+# the top level has already provisioned get NODEPS=1 and skip it.
 deps:
-	@sh scripts/deps.sh
+	@sh scripts/deps.sh build tools
+deps-test:
+	@sh scripts/deps.sh build tools test
+DEPS_STEP = $(if $(NODEPS),,deps)
 
-$(BUILD)/%.o: %.c
+$(BUILD)/%.o: %.c | $(DEPS_STEP)
 	@mkdir -p $(dir $@)
 	@echo "  CC  $<"
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
@@ -62,11 +73,17 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(SOLVER_LIB) $(POST_LIB) $(PRE_LIB) $(COMM
 unit: $(UNIT_BIN)
 
 # the unit tests again, built with AddressSanitizer and UBSan into build/san
-sanitize: deps
-	@$(MAKE) --no-print-directory BUILD=build/san OPT="-O1" CFLAGS='-std=c11 -O1 -g -Wall -Wextra -Werror -fopenmp $(SAN)' \
+sanitize: $(DEPS_STEP)
+	@$(MAKE) --no-print-directory NODEPS=1 BUILD=build/san OPT="-O1" CFLAGS='-std=c11 -O1 -g -Wall -Wextra -Werror -fopenmp $(SAN)' \
 	    LDFLAGS='-fopenmp $(SAN)' unit
 
-test: all unit sanitize
+# In stages, so that `make -j2 test` installs every package before compiling anything and runs
+# one apt-get at most: packages, then programs and unit tests, then the sanitizer build, then
+# the suite.
+test:
+	@sh scripts/deps.sh build tools test
+	@$(MAKE) --no-print-directory NODEPS=1 all unit
+	@$(MAKE) --no-print-directory NODEPS=1 sanitize
 	@sh tests/run.sh
 
 demo: all

@@ -21,7 +21,7 @@
  */
 #include "plate.h"
 
-#include <cholmod.h>
+#include <suitesparse/cholmod.h> /* Debian 12: SuiteSparse 5.12 ships no .pc file */
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>

@@ -1,6 +1,6 @@
 # test_structure.sh - a structure-only scene through the three programs (cases/plate_clamped.spec):
 # the 0.5 x 0.12 m clamped wall plate, static deflection under 100 Pa against alpha q a^4 / D
-# (alpha 0.002611, refdata/clamped_plate.csv), then free vibration from that deflection: the
+# (alpha 0.002606, tests/data/clamped_plate.csv), then free vibration from that deflection: the
 # period from the centre deflection's zero crossings against lambda^2 / a^2 sqrt(D / (rho t))
 # (lambda^2 = 22.761).  Model only what the scene needs: no particles are made.
 . tests/lib.sh
@@ -14,7 +14,7 @@ echo "# $(grep -o '[0-9.]* ms per 1000 steps' "$TMP/err") for the 600-element wa
 $BIN/mpsfem-post probes "$TMP/run" -o "$TMP/p.csv" >/dev/null || ko "probes csv" "failed"
 awk -F, 'BEGIN { n = 0; k = 0 } NR > 1 { t[n] = $1; w[n] = $2; n++ }
 END {
-    D = 40e6 * 0.004^3 / (12 * (1 - 0.3^2)); ws = 0.002611 * 100 * 0.12^4 / D
+    D = 40e6 * 0.004^3 / (12 * (1 - 0.3^2)); ws = 0.002606 * 100 * 0.12^4 / D
     e = w[0] / ws - 1
     printf "# static centre deflection %.6g m, alpha q a^4 / D = %.6g m: %+.3f %%\n", w[0], ws, 100 * e
     if (e < 0) e = -e

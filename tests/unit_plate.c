@@ -2,7 +2,7 @@
  *
  * Kernels against closed forms and patch tests; consistent loads against exact integrals;
  * clamped, pinned and cantilever plates and beams against the classical solutions of
- * method.md section 5 and refdata/clamped_plate.csv; Newmark free and damped vibration;
+ * method.md section 5 and tests/data/clamped_plate.csv; Newmark free and damped vibration;
  * factor-once and timing, restart, bad input.  Material of the project (method.md
  * section 2): E = 40 MPa, rho_s = 1800 kg/m^3, t = 0.004 m, nu = 0.3.
  *
@@ -723,8 +723,8 @@ int main(void)
     test_hermite();
     test_bfs();
     test_loads();
-    convergence("square", 0.12, 0.001265, 35.985); /* refdata/clamped_plate.csv, b/a = 1 */
-    convergence("wall", 0.5, 0.002611, 22.761);    /* refdata/clamped_plate.csv, b/a = 4.1667 */
+    convergence("square", 0.12, 0.001265, 35.985); /* tests/data/clamped_plate.csv, b/a = 1 */
+    convergence("wall", 0.5, 0.002606, 22.761);    /* tests/data/clamped_plate.csv, b/a = 4.1667 */
     test_clamped_square();
     test_pinned_and_free_plates();
     test_beams();
