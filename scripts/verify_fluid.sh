@@ -8,11 +8,14 @@
 # (Until session 7 it also asserted the dam-break front within 10 % of Martin & Moyce, which
 # the front misses by up to 17 %; an independent solution of the same ideal problem misses it
 # by as much, so `make test` now asserts the front against that solution.)
+# Exits 1 when any check printed a FAIL line (or crashed), 0 otherwise.
 cd "$(dirname "$0")/.." && . tests/lib.sh
 PY=/usr/bin/python3
 C=tests/fluid_check.py
 
-sh tests/test_fluid.sh
+checks() {
+sh tests/test_fluid.sh || ko "tests/test_fluid.sh" "exit $?"
+sh tests/test_fluid3d.sh || ko "tests/test_fluid3d.sh" "exit $?"
 
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sp.h5" -q --set mps.hydrostatic_split=0 --set mps.shifting=0
 $BIN/mpsfem-solver "$TMP/sp.h5" -o "$TMP/sp" --threads 2 --quiet --set time.dt_max=2.5e-4 2>"$TMP/err" \
@@ -25,4 +28,16 @@ $BIN/mpsfem-solver "$TMP/s.h5" -o "$TMP/s" --threads 2 --quiet --set time.snapsh
     || ko "sloshing run" "$(cat "$TMP/err")"
 $PY $C slosh "$TMP/s" 0.03 0.8 1e9 >"$TMP/s.out" || ko "shallow sloshing check" "fluid_check.py exit $?"
 sed -n 's/^# /# shallow, reported: /p' "$TMP/s.out"
-grep -q '^escaped = 0$' "$TMP/s/summary.txt" && ok "sloshing: no particle left the tank" || ko "sloshing: no particle left the tank" "$(grep escaped "$TMP/s/summary.txt")"
+# containment, counted from the runs' own leak counters (fluid_check.py contained): x1 is the
+# lattice's tank length, the margin half a spacing
+$PY $C contained "$TMP/s" 0 0.9021 0 0.00465 >"$TMP/sc.out" || ko "shallow sloshing containment check" "fluid_check.py exit $?"
+sed 's/^\(PASS\|FAIL\) /\1 shallow sloshing: /' "$TMP/sc.out"
+$PY $C contained "$TMP/sp" 0 0.90085 0 0.0059 >"$TMP/spc.out" ||
+    ko "deep sloshing containment check, paper's scheme" "fluid_check.py exit $?"
+sed 's/^\(PASS\|FAIL\) /\1 deep sloshing, paper'"'"'s scheme: /' "$TMP/spc.out"
+}
+checks 2>&1 | tee "$TMP/verify.log"
+n=$(grep -c '^FAIL' "$TMP/verify.log")
+p=$(grep -c '^PASS' "$TMP/verify.log")
+echo "verify: $p passed, $n failed"
+[ "$n" -eq 0 ]

@@ -3,9 +3,10 @@
 Reads a run directory (snapshots, probes.h5) with h5py and prints PASS/FAIL lines plus '# '
 lines with the measured numbers.  Run with Debian's /usr/bin/python3 (python3-h5py).
 
-  hydro RUNDIR H L T0 TOL_L2 TOL_F   column at rest: over snapshots with t >= T0, the sensor pressure
-                                      (probe estimator on a grid) against rho g (H - y) (relative L2
-                                      error) and the floor's force on the fluid against the weight
+  hydro RUNDIR H L T0 TOL_L2 K_W     column at rest: over snapshots with t >= T0, the sensor pressure
+                                      (probe estimator on a grid) and the pressures of the wall
+                                      particles facing the fluid against rho g (H - y) (relative L2
+                                      errors; the walls' within K_W l0 / H, their mean within half)
   dambreak RUNDIR A TOL HTOL [RTOL]   surge front x(t) / a against Martin & Moyce Table 2 (asserted within
                                       TOL; TOL = 0: reported), the residual column height against
                                       their Table 6 (asserted within HTOL) and, with RTOL, the front
@@ -20,7 +21,16 @@ lines with the measured numbers.  Run with Debian's /usr/bin/python3 (python3-h5
                                       incompressible solution at t = 0+ (relative L2, asserted within
                                       TOL_P) and the fluid's mean horizontal velocity against the exact
                                       impulse (asserted within TOL_U)
-  contained RUNDIR X0 X1 Y0 MARGIN    every fluid particle of every snapshot within the tank
+  contained RUNDIR X0 X1 Y0 MARGIN [MAXCORR]
+                                      the run's own leak counters (summary.txt): status ok, no
+                                      escaped particle and at most MAXCORR (default 0) wall-limit
+                                      corrections, each a fluid particle the walls' hard limit put
+                                      back (a leak the snapshots cannot show, since the limit acts
+                                      before they are written); and every fluid particle of every
+                                      snapshot within the tank
+
+Bad usage (unknown mode, wrong argument count) exits 2; every check that cannot be evaluated
+(no data, NaN) is a FAIL.
 """
 import glob
 import math
@@ -43,6 +53,21 @@ def report(ok, name, detail):
     print(("PASS " if ok else "FAIL ") + name + ("" if ok else ": " + detail))
 
 
+def worse(worst, e):
+    """max(worst, e) that keeps a NaN (Python's max drops it when it comes second)."""
+    return e if math.isnan(e) or e > worst else worst
+
+
+def summary(run):
+    """RUNDIR/summary.txt as {"key": "value"}."""
+    out = {}
+    for line in open(run + "/summary.txt"):
+        if "=" in line and not line.startswith("#"):
+            k, v = line.split("=", 1)
+            out[k.strip()] = v.strip()
+    return out
+
+
 def run_spec(run):
     """The run's resolved spec (RUNDIR/spec.txt) as {"section.key": "value"}."""
     spec, sec = {}, ""
@@ -60,39 +85,69 @@ def kernel(r, re):
     return np.where(r < re, re / (0.85 * np.minimum(r, re) + 0.15 * re) - 1.0, 0.0)
 
 
-def hydro(run, H, L, t0, tol_l2, tol_f):
+def hydro(run, H, L, t0, tol_l2, k_w):
     """Column at rest, over the snapshots with t >= t0.
     Asserted:
       - the pressure a sensor reads (the solver's probe estimator: kernel mean over fluid
         particles within re_n) on a grid of points every 2 l0 inside the column, time-averaged,
         against rho g (H - y): relative L2 error < tol_l2;
-      - the force of the floor on the fluid, summed from the solver's own pressure-gradient
-        pair terms between fluid and floor particles, against the weight rho g H L: within tol_f.
-    Reported: the particle-level pressure error (time-averaged per particle) and the floor
-    force from the floor particles' pressures times their spacing (what a pressure-based
-    wall load, eq. 21, would see)."""
+      - the pressures of the wall particles that face the fluid (the innermost row of the
+        floor and the innermost column of each side wall, below the top layer of the fluid),
+        time-averaged per particle, against rho g (H - y) at their own height: relative L2 error
+        < k_w l0 / H and their mean (the load they add up to) within k_w l0 / 2H.  These are the
+        pressures eq. 21 turns into the loads on an elastic wall.  A wall particle's PPE row is
+        one-sided (nothing solved beyond it: dummies carry no pressure), an error of first order
+        in l0 / H; measured (session 8): 2-D at 30 layers L2 7.8 %, mean +4.1 % (l0 / H = 3.3 %),
+        3-D at 10 layers L2 13.5 %, mean +7.1 % (l0 / H = 10 %), with an odd-even alternation of
+        about +-10 % along the side walls.
+    Reported: the particle-level pressure error (time-averaged per particle), the floor force
+    from the solver's own pressure-gradient pair terms between fluid and floor particles
+    (with the sum-form gradient the fluid-fluid terms cancel, so for a column at rest it is
+    close to an identity and is not asserted), and the floor particles' pressures times their
+    spacing."""
     spec = run_spec(run)
     sp = float(spec["fluid.spacing"])
     ren = float(spec["mps.re_number"]) * sp
     form, clamp = spec["mps.gradient"], spec["mps.clamp_negative"] == "yes"
+    dim = int(spec["case.dim"])
     k = np.arange(-6, 7)
     A, B = np.meshgrid(k, k)
     rr = sp * np.hypot(A, B).ravel()
     n0 = float(kernel(rr[rr > 0], ren).sum())
     gx, gy = np.arange(2 * sp, L - 2 * sp + 1e-9, 2 * sp), np.arange(2 * sp, H - 3 * sp + 1e-9, 2 * sp)
-    grid = np.array([(a, b) for b in gy for a in gx])
-    sens, acc, n, forces, wallf = None, None, 0, [], []
+    if dim == 3:  # the column's z extent from the fill box; grid points 2 l0 inside it
+        z0, z1 = (float(spec["fill." + k].split()[2]) for k in ("min", "max"))
+        gz = np.arange(z0 + 2 * sp, z1 - 2 * sp + 1e-9, 2 * sp)
+        grid = np.array([(a, b, c) for c in gz for b in gy for a in gx])
+    else:
+        z0 = z1 = 0.0
+        grid = np.array([(a, b) for b in gy for a in gx])
+    sens, acc, wacc, wsel, n, forces, wallf = None, None, None, None, 0, [], []
     for t, x, v, p, ty, s in snaps(run):
         if t < t0:
             continue
         fl = np.nonzero(ty == 0)[0]
-        x2 = x[:, :2]
-        w = kernel(np.linalg.norm(grid[:, None, :] - x2[None, fl, :], axis=2), ren)
+        x2 = x[:, :dim]
+        w = np.concatenate([kernel(np.linalg.norm(g[:, None, :] - x2[None, fl, :], axis=2), ren)
+                            for g in np.array_split(grid, max(1, len(grid) // 64))])
         ps = (w * p[fl][None, :]).sum(1) / np.maximum(w.sum(1), 1e-300)
         sens = ps if sens is None else sens + ps
         acc = p[fl].copy() if acc is None else acc + p[fl]
         y = x[fl, 1]
+        if wsel is None:  # the wall particles facing the fluid (walls do not move here)
+            X, Y, Z = x[:, 0], x[:, 1], x[:, 2]
+            inx, iny = (X > 0) & (X < L), (Y > 0) & (Y < H - sp)
+            inz = (Z > z0) & (Z < z1) if dim == 3 else np.ones_like(X, bool)
+            floor = (ty == 1) & (Y < 0) & (Y > -sp) & inx & inz
+            side = (ty == 1) & iny & inz & (((X < 0) & (X > -sp)) | ((X > L) & (X < L + sp)))
+            if dim == 3:
+                side |= (ty == 1) & iny & inx & (((Z < z0) & (Z > z0 - sp)) | ((Z > z1) & (Z < z1 + sp)))
+            wsel = np.nonzero(floor | side)[0]
+            wy = x[wsel, 1]
+        wacc = p[wsel].copy() if wacc is None else wacc + p[wsel]
         n += 1
+        if dim == 3:
+            continue
         # floor reaction on the fluid: -l0^2 d/n0 sum over fluid i, floor j of phi_ij dy / r^2 W
         pe = np.maximum(p, 0) if clamp else p
         fw = np.nonzero((ty == 1) & (x[:, 1] < 0))[0]
@@ -116,17 +171,32 @@ def hydro(run, H, L, t0, tol_l2, tol_f):
     e_s = math.sqrt(np.mean((sens / n - ph_grid) ** 2) / np.mean(ph_grid ** 2))
     ph = RHO * G * (H - y)
     e_p = math.sqrt(np.mean((acc / n - ph) ** 2) / np.mean(ph ** 2))
+    phw = RHO * G * (H - wy)
+    pw = wacc / n
+    e_w = math.sqrt(np.mean((pw - phw) ** 2) / np.mean(phw ** 2))
+    fl_ = wy < 0
+    e_wf = math.sqrt(np.mean((pw[fl_] - phw[fl_]) ** 2) / np.mean(phw[fl_] ** 2))
+    e_ws = math.sqrt(np.mean((pw[~fl_] - phw[~fl_]) ** 2) / np.mean(phw[~fl_] ** 2))
     weight = RHO * G * H * L
-    f, fw_ = float(np.mean(forces)), float(np.mean(wallf))
-    print("# hydrostatic: %d snapshots with t >= %g s, gradient = %s" % (n, t0, form))
+    f, fw_ = (float(np.mean(forces)), float(np.mean(wallf))) if forces else (float("nan"), float("nan"))
+    print("# hydrostatic: %d-D, %d snapshots with t >= %g s, gradient = %s" % (dim, n, t0, form))
     print("# hydrostatic: sensor pressure on %d points, time-averaged: relative L2 error %.4f" % (len(grid), e_s))
     print("# hydrostatic: particle pressure, time-averaged per particle: relative L2 error %.4f (reported)" % e_p)
-    print("# hydrostatic: floor reaction on the fluid %.3f N/m (spread %.2f %%), weight %.3f N/m: %+.2f %%"
-          % (f, 100 * float(np.std(forces)) / weight, weight, 100 * (f / weight - 1)))
-    print("# hydrostatic: floor particles' pressure times spacing %.3f N/m: %+.2f %% (reported)" % (fw_, 100 * (fw_ / weight - 1)))
+    print("# hydrostatic: wall particles facing the fluid (%d: %d floor, %d side), time-averaged: relative L2 error "
+          "%.4f (floor %.4f, sides %.4f), mean %+.2f %%" % (len(wsel), fl_.sum(), (~fl_).sum(), e_w, e_wf, e_ws,
+                                                            100 * (pw.sum() / phw.sum() - 1)))
+    if forces:
+        print("# hydrostatic: floor reaction on the fluid %.3f N/m (spread %.2f %%), weight %.3f N/m: %+.2f %% (reported)"
+              % (f, 100 * float(np.std(forces)) / weight, weight, 100 * (f / weight - 1)))
+        print("# hydrostatic: floor particles' pressure times spacing %.3f N/m: %+.2f %% (reported)"
+              % (fw_, 100 * (fw_ / weight - 1)))
     report(e_s < tol_l2, "hydrostatic sensor pressure L2 error < %g" % tol_l2, "%.4f" % e_s)
-    report(abs(f / weight - 1) < tol_f, "floor force on the column equals its weight within %g %%" % (100 * tol_f),
-           "%+.2f %%" % (100 * (f / weight - 1)))
+    rel = sp / H
+    bias = pw.sum() / phw.sum() - 1
+    report(len(wsel) > 0 and e_w < k_w * rel, "hydrostatic wall-particle pressures (floor and sides): L2 error < %g l0/H = %.3f"
+           % (k_w, k_w * rel), "%.4f over %d particles" % (e_w, len(wsel)))
+    report(len(wsel) > 0 and abs(bias) < 0.5 * k_w * rel, "hydrostatic wall-particle pressures: mean within %g l0/H = %.1f %%"
+           % (0.5 * k_w, 100 * 0.5 * k_w * rel), "%+.2f %%" % (100 * bias))
 
 
 _l0 = {}
@@ -179,7 +249,7 @@ def dambreak(run, a, tol, htol, rtol=0.0):
         if tau > taus[-1]:
             continue
         hi = float(np.interp(tau, taus, hs))
-        hworst = max(hworst, abs(hi / H - 1))
+        hworst = worse(hworst, abs(hi / H - 1))
         hrows += 1
         print("# dam break tau = %.2f: residual column H = %.3f (Martin & Moyce %.2f, %+.1f %%)"
               % (tau, hi, H, 100 * (hi / H - 1)))
@@ -191,7 +261,7 @@ def dambreak(run, a, tol, htol, rtol=0.0):
         if T > ts[-1]:
             continue
         zi = float(np.interp(T, ts, zs))
-        worst = max(worst, abs(zi / Z - 1))
+        worst = worse(worst, abs(zi / Z - 1))
         rows += 1
         print("# dam break T = %.2f: Z = %.3f (Martin & Moyce %.2f, %+.1f %%)" % (T, zi, Z, 100 * (zi / Z - 1)))
     if tol > 0:
@@ -212,7 +282,7 @@ def dambreak(run, a, tol, htol, rtol=0.0):
         zi = float(np.interp(T, ts, zs))
         z0 = float(np.interp(t, *ofr["0"])) / a
         z7 = float(np.interp(t, *ofr["0.07"])) / a if "0.07" in ofr else float("nan")
-        rworst = max(rworst, abs(zi / z0 - 1))
+        rworst = worse(rworst, abs(zi / z0 - 1))
         rrows += 1
         print("# dam break T = %.2f: Z = %.3f, interFoam (N = %d) %.3f without surface tension (%+.1f %%), "
               "%.3f with; Martin & Moyce %.2f (interFoam %+.1f %%)"
@@ -245,11 +315,16 @@ def linear_period(run, nfluid):
     """First-mode period of linear theory, T1 = 2 pi / sqrt(g k tanh(k h)), k = pi / L, on the
     particle model's effective geometry: L the lattice's tank length (the spec's length snapped
     to whole spacings, as mpsfem-pre does) and h the mean depth, the fluid's area n l0^2 over L
-    (2-D).  Returns (T1, L, h)."""
+    (2-D) or its volume n l0^3 over the floor's lattice area (3-D: sloshing along x, uniform in
+    z).  Returns (T1, L, h)."""
     spec = run_spec(run)
     sp = float(spec["fluid.spacing"])
-    L = math.floor(float(spec["tank.size"].split()[0]) / sp + 0.5) * sp
-    h = nfluid * sp * sp / L
+    size = [float(v) for v in spec["tank.size"].split()]
+    L = math.floor(size[0] / sp + 0.5) * sp
+    if int(spec["case.dim"]) == 3:  # a slice: the fluid's volume over the lattice's floor area
+        h = nfluid * sp ** 3 / (L * math.floor(size[2] / sp + 0.5) * sp)
+    else:
+        h = nfluid * sp * sp / L
     k = math.pi / L
     return 2 * math.pi / math.sqrt(G * k * math.tanh(k * h)), L, h
 
@@ -358,7 +433,15 @@ def release(run, t_check, tol_p, tol_u):
            % (100 * tol_u), "%+.2f %%" % (100 * du))
 
 
-def contained(run, x0, x1, y0, margin):
+def contained(run, x0, x1, y0, margin, maxcorr=0):
+    sm = summary(run)
+    corr, esc = int(sm.get("wall_corrections", -1)), int(sm.get("escaped", -1))
+    print("# %s: status %s, %d wall-limit corrections, %d escaped, %s PPE solves above tolerance"
+          % (run.rsplit("/", 1)[-1], sm.get("status"), corr, esc, sm.get("ppe_not_converged", "?")))
+    report(sm.get("status") == "ok", "the run finished (summary status ok)", "status %s" % sm.get("status"))
+    report(0 <= corr <= maxcorr, "no wall-limit correction%s (fluid put back inside a wall: a leak)"
+           % ("" if maxcorr == 0 else " beyond %d" % maxcorr), "%d corrections" % corr)
+    report(esc == 0, "no particle escaped the tank (summary)", "%d escaped" % esc)
     worst, n, count0, same = 0.0, 0, None, True
     for t, x, v, p, ty, s in snaps(run):
         fl = ty == 0
@@ -366,7 +449,7 @@ def contained(run, x0, x1, y0, margin):
         count0 = count if count0 is None else count0
         same &= count == count0 and (ty == 3).sum() == 0
         out = np.maximum.reduce([x0 - x[fl, 0], x[fl, 0] - x1, y0 - x[fl, 1]])
-        worst = max(worst, float(out.max()))
+        worst = worse(worst, float(out.max()))
         n += 1
     if n == 0:
         report(False, "particle count constant, none escaped", "no snapshots in " + run)
@@ -376,15 +459,22 @@ def contained(run, x0, x1, y0, margin):
     report(worst <= margin, "no fluid particle leaks through a wall", "%.4g m beyond the wall surface" % worst)
 
 
+MODES = {  # mode: (function, least and most numeric arguments after RUNDIR)
+    "hydro": (lambda *a: hydro(*a), 5, 5),
+    "dambreak": (lambda *a: dambreak(*a), 3, 4),
+    "slosh": (lambda *a: slosh(*a), 3, 3),
+    "release": (lambda *a: release(*a), 3, 3),
+    "contained": (lambda *a: contained(*a), 4, 5),
+}
+
 if __name__ == "__main__":
-    mode, args = sys.argv[1], sys.argv[2:]
-    if mode == "hydro":
-        hydro(args[0], *map(float, args[1:]))
-    elif mode == "dambreak":
-        dambreak(args[0], *map(float, args[1:]))
-    elif mode == "slosh":
-        slosh(args[0], *map(float, args[1:]))
-    elif mode == "release":
-        release(args[0], *map(float, args[1:]))
-    elif mode == "contained":
-        contained(args[0], *map(float, args[1:]))
+    if len(sys.argv) < 3 or sys.argv[1] not in MODES:
+        sys.stderr.write("fluid_check.py: usage: fluid_check.py {%s} RUNDIR ARGS... (see the docstring)\n"
+                         % "|".join(MODES))
+        sys.exit(2)
+    fn, lo, hi = MODES[sys.argv[1]]
+    args = sys.argv[3:]
+    if not lo <= len(args) <= hi:
+        sys.stderr.write("fluid_check.py: %s takes %d..%d numbers after RUNDIR, got %d\n" % (sys.argv[1], lo, hi, len(args)))
+        sys.exit(2)
+    fn(sys.argv[2], *map(float, args))

@@ -5,13 +5,19 @@
 #    averaged over the settled window (1..2 s), relative L2 error < 3 %: what a pressure probe
 #    reads; single particles carry persistent +-5 % deviations (reported, not asserted) and
 #    the instantaneous sensor error is about 2 % (median), so 3 % leaves room for the
-#    averaging window only; floor force on the column = weight within 2 % (the issue's bound),
-#    the force of the solver's own pressure-gradient terms between fluid and floor particles.
+#    averaging window only.
 #    The column's packing is chaotic: any change of the arithmetic gives another realisation.
 #    Over 1..2 s, at PPE tolerances 1e-8 / 1e-6 / 1e-5 / 1e-4, the sensor error reads 2.1 /
 #    1.7 / 2.4 / 2.5 % and the floor force -0.1 / +0.7 / +0.9 / +1.3 %; over the old 0.5..1 s
 #    window, while the pressure level still swings by up to 40 %, 1.8 .. 3.3 % and +0.4 ..
 #    +2.5 %: a window too early to judge.
+#    The wall particles facing the fluid (floor row, side columns below the top layer), whose
+#    pressures eq. 21 turns into wall loads, time-averaged per particle against rho g (h - y)
+#    at their own height: relative L2 error < 3 l0 / h, their mean within 1.5 l0 / h (5 % here;
+#    first order in l0 / h: tests/fluid_check.py hydro says why; measured L2 7.8 %, mean +4.1 %).
+#    (The floor force on the column was checked against its weight until session 8: with the
+#    sum-form gradient the fluid-fluid terms cancel, so for a column at rest that is close to
+#    an identity.  It is still reported.)
 #  - dam break, residual column height at the back wall (Martin & Moyce's Table 6) within 5 %:
 #    the table gives two digits (up to 1.3 % at H = 0.39) and its runs scatter by a few %.
 #  - dam break, surge front: against an independent solution of the same ideal problem
@@ -37,7 +43,11 @@
 #    particle model's effective tank length and mean depth, from the mode-1 part of the
 #    surface profile in the snapshots over the first two periods (a single wave probe is
 #    noisier: reported only).
-#  - no leaks: no fluid particle more than half a spacing beyond a wall's inner surface.
+#  - no leaks, from the run's own counters (summary.txt): status ok, no wall-limit correction
+#    (a fluid particle the walls' hard limit put back: the snapshots, written after the limit
+#    acts, cannot show it), none escaped; and no fluid particle more than half a spacing beyond
+#    a wall's inner surface in any snapshot.
+#  - 3-D: tests/test_fluid3d.sh.
 # Martin & Moyce's tables are read from tests/data/martin_moyce_1952.csv (a copy of
 # ../shared/refdata/, so that a clone alone runs the test).
 cd "$(dirname "$0")/.." && . tests/lib.sh
@@ -47,14 +57,14 @@ C=tests/fluid_check.py
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/h" --threads 2 --quiet --set time.snapshot_interval=0.02 2>"$TMP/err" \
     || ko "hydrostatic run" "$(cat "$TMP/err")"
-$PY $C hydro "$TMP/h" 0.15 0.2 1.0 0.03 0.02 || ko "hydrostatic check" "fluid_check.py exit $?"
-$PY $C contained "$TMP/h" 0 0.2 0 0.0025 || ko "hydrostatic containment check" "fluid_check.py exit $?"
+$PY $C hydro "$TMP/h" 0.15 0.2 1.0 0.03 3 || ko "hydrostatic check" "fluid_check.py exit $?"
+$PY $C contained "$TMP/h" 0 0.2 0 0.0025 0 || ko "hydrostatic containment check" "fluid_check.py exit $?"
 
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/d.h5" -q
 $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.2 --set time.snapshot_interval=0.005 \
     2>"$TMP/err" || ko "dam-break run" "$(cat "$TMP/err")"
 $PY $C dambreak "$TMP/d" 0.05715 0 0.05 0.04 || ko "dam-break check" "fluid_check.py exit $?"
-$PY $C contained "$TMP/d" 0 0.3192 0 0.001 || ko "dam-break containment check" "fluid_check.py exit $?"
+$PY $C contained "$TMP/d" 0 0.3192 0 0.001 0 || ko "dam-break containment check" "fluid_check.py exit $?"
 $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 2 --quiet --set time.end=0.002 --set time.adaptive=no \
     --set time.snapshot_interval=0.001 2>"$TMP/err" || ko "dam-break release run" "$(cat "$TMP/err")"
 $PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_check.py exit $?"
@@ -66,4 +76,4 @@ $PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q
 $BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
 $PY $C slosh "$TMP/sd" 0.03 0 2.4 || ko "sloshing check" "fluid_check.py exit $?"
-$PY $C contained "$TMP/sd" 0 0.90085 0 0.0059 || ko "sloshing containment check" "fluid_check.py exit $?"
+$PY $C contained "$TMP/sd" 0 0.90085 0 0.0059 0 || ko "sloshing containment check" "fluid_check.py exit $?"

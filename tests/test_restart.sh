@@ -32,6 +32,15 @@ differ() {
 same() { # name dirA dirB
     why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
 }
+# clean name rundir: the run held its fluid by itself: no wall-limit correction (a fluid particle
+# put back inside a wall), none escaped.  A restart test on a run that leaks would compare
+# trajectories the walls' hard limit has rewritten.
+clean() {
+    c=$(awk -F' = ' '$1 == "wall_corrections" { print $2 }' "$2/summary.txt")
+    x=$(awk -F' = ' '$1 == "escaped" { print $2 }' "$2/summary.txt")
+    [ "$c" = 0 ] && [ "$x" = 0 ] && ok "$1: no wall-limit correction, none escaped" ||
+        ko "$1: no wall-limit correction, none escaped" "wall_corrections = $c, escaped = $x"
+}
 
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db.h5" -q
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db4.h5" -q --set fluid.spacing=0.004
@@ -40,7 +49,7 @@ $BIN/mpsfem-pre cases/hydrostatic3d.spec -o "$TMP/h3.h5" -q
 
 # ---- stop at N steps, resume to 2N: dam break (adaptive dt), rolling tank, 3-D hydrostatic
 DB="--set time.end=0.05 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=20"
-run "$TMP/db_ref" "$TMP/db.h5" $DB
+run "$TMP/db_ref" "$TMP/db.h5" $DB && clean "dam break" "$TMP/db_ref"
 grep -q '^dt_min_s = 0.0005$' "$TMP/db_ref/summary.txt" && ko "dam break: dt adapts" "dt never changed" || ok "dam break: dt adapts"
 # the last steps are evened out: no sliver of a step at t_end (the density term scales as 1/dt^2)
 awk -F' = ' '$1 == "dt_min_s" { exit !($2 >= 1e-6) }' "$TMP/db_ref/summary.txt" && ok "dam break: no step below dt_min, the last one included" ||
@@ -49,12 +58,12 @@ run "$TMP/db_r" "$TMP/db.h5" $DB --set time.end=0.025 && resume "$TMP/db_r" --se
     same "dam break: stopped at t = 0.025 s and resumed = uninterrupted" "$TMP/db_ref" "$TMP/db_r"
 
 T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
-run "$TMP/t2_ref" "$TMP/t2.h5" $T2
+run "$TMP/t2_ref" "$TMP/t2.h5" $T2 && clean "rolling tank" "$TMP/t2_ref"
 run "$TMP/t2_r" "$TMP/t2.h5" $T2 --set time.end=0.016 && resume "$TMP/t2_r" --set time.end=0.03 &&
     same "rolling tank: stopped and resumed = uninterrupted" "$TMP/t2_ref" "$TMP/t2_r"
 
 H3="--set time.end=0.004 --set time.snapshot_interval=0.001 --set time.checkpoint_steps=10"
-run "$TMP/h3_ref" "$TMP/h3.h5" $H3
+run "$TMP/h3_ref" "$TMP/h3.h5" $H3 && clean "3-D hydrostatic" "$TMP/h3_ref"
 run "$TMP/h3_r" "$TMP/h3.h5" $H3 --set time.end=0.0025 && resume "$TMP/h3_r" --set time.end=0.004 &&
     same "3-D hydrostatic: stopped and resumed = uninterrupted" "$TMP/h3_ref" "$TMP/h3_r"
 
@@ -62,44 +71,77 @@ run "$TMP/h3_r" "$TMP/h3.h5" $H3 --set time.end=0.0025 && resume "$TMP/h3_r" --s
 # must give the same R on resume
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q --set mps.hydrostatic_split=2 --set mps.shifting=0.02
 SD="--set time.end=0.04 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=20"
-run "$TMP/sd_ref" "$TMP/sd.h5" $SD
+run "$TMP/sd_ref" "$TMP/sd.h5" $SD && clean "hydrostatic split" "$TMP/sd_ref"
 run "$TMP/sd_r" "$TMP/sd.h5" $SD --set time.end=0.02 && resume "$TMP/sd_r" --set time.end=0.04 &&
     same "hydrostatic split: stopped and resumed = uninterrupted" "$TMP/sd_ref" "$TMP/sd_r"
 
-# ---- SIGTERM: checkpoint, exit 4, the resume command printed
+# ---- SIGTERM and SIGKILL.  A signal proves something only when it lands on a live run at a
+# point the run has demonstrably reached: the delay before it is a fraction of the reference
+# run's own wall time (so a faster machine kills as early in the run), the process must be
+# alive when it is sent, and its exit status must show that the signal ended it (4 for SIGTERM,
+# 128 + 9 for SIGKILL).  A signal that comes too late (the run already done) is tried again
+# with half the delay, four times at most; a trial that never interrupts a run is a failure.
 K="--set time.end=0.1 --set time.snapshot_interval=0.02 --set time.checkpoint_steps=3 --set time.checkpoint_keep=2"
-run "$TMP/k_ref" "$TMP/db4.h5" $K
-$S "$TMP/db4.h5" -o "$TMP/term" --threads 1 --quiet $K --set time.checkpoint_steps=0 2>"$TMP/term.err" &
-pid=$!
-sleep 0.3
-kill -TERM $pid
-wait $pid
-rc=$?
-if [ $rc -eq 4 ] && grep -q "resume with: .*--resume $TMP/term" "$TMP/term.err" && ls "$TMP"/term/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
-    ok "SIGTERM: checkpoint written, exit 4, resume command printed"
+t0=$(date +%s%N)
+run "$TMP/k_ref" "$TMP/db4.h5" $K && clean "SIGKILL/SIGTERM reference" "$TMP/k_ref"
+tref=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
+echo "# the signal trials' reference run takes $tref s"
+# signal SIG FRACTION OUT ERR cmd...: run cmd in the background, send SIG after FRACTION x tref
+# seconds if it is still alive; rc = its exit status; retried with half the delay while the
+# run ended (exit 0) before the signal
+signal() {
+    sig=$1 frac=$2 out=$3 err=$4; shift 4
+    tries=0
+    while :; do
+        "$@" 2>"$err" &
+        pid=$!
+        sleep "$(awk -v f="$frac" -v t="$tref" 'BEGIN { printf "%.3f", f * t }')"
+        alive=0
+        kill -0 $pid 2>/dev/null && alive=1 && kill -$sig $pid 2>/dev/null
+        wait $pid
+        rc=$?
+        [ $alive = 1 ] && [ $rc -ne 0 ] && return 0 # (alive, then done before the signal landed: too late)
+        tries=$((tries + 1))
+        [ $tries -ge 4 ] && return 1
+        frac=$(awk -v f="$frac" 'BEGIN { print f / 2 }')
+        rm -rf "$out"
+    done
+}
+if signal TERM 0.5 "$TMP/term" "$TMP/term.err" $S "$TMP/db4.h5" -o "$TMP/term" --threads 1 --quiet $K --set time.checkpoint_steps=0; then
+    if [ $rc -eq 4 ] && grep -q "resume with: .*--resume $TMP/term" "$TMP/term.err" && ls "$TMP"/term/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+        ok "SIGTERM on a live run: checkpoint written, exit 4, resume command printed"
+    else
+        ko "SIGTERM on a live run: checkpoint written, exit 4, resume command printed" "exit $rc: $(cat "$TMP/term.err")"
+    fi
+    grep -q '^status = interrupted$' "$TMP/term/summary.txt" && ok "SIGTERM: summary says interrupted" ||
+        ko "SIGTERM: summary says interrupted" "$(cat "$TMP/term/summary.txt")"
+    resume "$TMP/term" && same "SIGTERM: resumed = uninterrupted" "$TMP/k_ref" "$TMP/term"
 else
-    ko "SIGTERM: checkpoint written, exit 4, resume command printed" "exit $rc: $(cat "$TMP/term.err")"
+    ko "SIGTERM on a live run" "the run always ended before the signal (reference $tref s)"
 fi
-grep -q '^status = interrupted$' "$TMP/term/summary.txt" && ok "SIGTERM: summary says interrupted" ||
-    ko "SIGTERM: summary says interrupted" "$(cat "$TMP/term/summary.txt")"
-resume "$TMP/term" && same "SIGTERM: resumed = uninterrupted" "$TMP/k_ref" "$TMP/term"
 
-# ---- SIGKILL at random moments (checkpoint every 3 steps: many kills land in a write),
-# then once more during the resumed run; every resume must succeed and end identical
+# SIGKILL at random moments (checkpoint every 3 steps: many kills land in a write), then once
+# more during the resumed run; every kill must hit a live run, the first one after at least
+# one checkpoint, and every resume must succeed and end identical
 bad=0 kills=0 notes=""
 for i in $(seq 1 20); do
     d="$TMP/kill$i"
-    $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K 2>/dev/null &
-    pid=$!
-    sleep "$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", 0.05 + 0.4 * rand() }')"
-    kill -KILL $pid 2>/dev/null && kills=$((kills + 1))
-    wait $pid 2>/dev/null
-    ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1 || $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K --set time.end=0.01 2>/dev/null
-    $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err" &
-    pid=$!
-    sleep "$(awk -v i=$i 'BEGIN { srand(100 + i); printf "%.3f", 0.05 + 0.2 * rand() }')"
-    kill -KILL $pid 2>/dev/null && kills=$((kills + 1))
-    wait $pid 2>/dev/null
+    f1=$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", 0.15 + 0.75 * rand() }')
+    f2=$(awk -v i=$i 'BEGIN { srand(100 + i); printf "%.3f", 0.05 + 0.4 * rand() }')
+    if ! signal KILL "$f1" "$d" /dev/null $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K || [ $rc -ne 137 ]; then
+        bad=$((bad + 1)) notes="$notes [$i: the first kill did not interrupt a run (exit $rc)]"
+        continue
+    fi
+    if ! ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+        bad=$((bad + 1)) notes="$notes [$i: killed at $f1 of the run with no checkpoint written yet]"
+        continue
+    fi
+    kills=$((kills + 1))
+    if ! signal KILL "$f2" "" "$d.err" $S --resume "$d" --threads 1 --quiet --set time.end=0.1 || [ $rc -ne 137 ]; then
+        bad=$((bad + 1)) notes="$notes [$i: the second kill did not interrupt the resumed run (exit $rc)]"
+        continue
+    fi
+    kills=$((kills + 1))
     if ! $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err"; then
         bad=$((bad + 1)) notes="$notes [$i: resume failed: $(cat "$d.err")]"
     elif grep -q unusable "$d.err" || ls "$d"/ckpt/*.corrupt >/dev/null 2>&1; then
@@ -109,8 +151,8 @@ for i in $(seq 1 20); do
     fi
     rm -rf "$d"
 done
-[ $bad -eq 0 ] && ok "SIGKILL: 20 trials ($kills kills), every resume valid and identical" ||
-    ko "SIGKILL: 20 trials ($kills kills), every resume valid and identical" "$bad bad:$notes"
+[ $bad -eq 0 ] && [ $kills -eq 40 ] && ok "SIGKILL: 20 trials, 40 kills of live runs, every resume valid and identical" ||
+    ko "SIGKILL: 20 trials, 40 kills of live runs, every resume valid and identical" "$kills kills; $bad bad:$notes"
 
 # ---- a truncated and a byte-flipped newest checkpoint: reported by name, the previous one
 # used.  Flips: in the stored spec text (the record hash catches it) and at 1/4, 1/2, 3/4 of

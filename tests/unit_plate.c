@@ -588,7 +588,11 @@ static void test_long_run(void)
     double ms = 1e3 * t_step / (nsteps / 1000.0);
     printf("# wall 50x12 (%d dofs), dt = 1e-4 s: plate_new %.1f ms, %.1f ms per 1000 plate_step\n",
            plate_ndof(p), 1e3 * t_new, ms);
+#if defined(__SANITIZE_ADDRESS__)
+    (void)ms; /* instrumented code runs 3-10 times slower: the bound holds for the real build only */
+#else
     TL_CHECK(ms < 1000.0, "plate_step under 1 s per 1000 steps", "%.1f ms", ms);
+#endif
     double T = 2 * PI / first_omega(&d);
     printf("# static start, dt = 1e-4 s: period from %d zero crossings %.8f s, eigenvalue "
            "%.8f s\n", tr.ncross, tracked_period(&tr), T);
