@@ -92,17 +92,117 @@ static mf_status write_atomic(const char *tmp, const char *final, const void *bu
     return MF_OK;
 }
 
-mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e)
+/* The image of an open in-memory file (malloc'd); fid is closed. */
+static mf_status image(hid_t fid, const char *final, void **img, size_t *n, mf_err *e)
 {
     ssize_t size = H5Fflush(fid, H5F_SCOPE_GLOBAL) < 0 ? -1 : H5Fget_file_image(fid, NULL, 0);
-    void *img = size > 0 ? malloc((size_t)size) : NULL;
-    if (!img || H5Fget_file_image(fid, img, (size_t)size) != size) {
-        free(img);
+    *img = size > 0 ? malloc((size_t)size) : NULL;
+    if (!*img || H5Fget_file_image(fid, *img, (size_t)size) != size) {
+        free(*img);
+        *img = NULL;
         H5Fclose(fid);
         return MF_ERR(e, MF_ENOMEM, "out of memory building %s (%zd bytes)", final, size);
     }
     H5Fclose(fid);
-    mf_status st = write_atomic(tmp, final, img, (size_t)size, e);
+    *n = (size_t)size;
+    return MF_OK;
+}
+
+mf_status h5_commit(hid_t fid, const char *tmp, const char *final, mf_err *e)
+{
+    void *img;
+    size_t n;
+    MF_CHECK(e, image(fid, final, &img, &n, e));
+    mf_status st = write_atomic(tmp, final, img, n, e);
+    free(img);
+    return st;
+}
+
+/* The seal: the user block's text, "mpsfem-seal 1\nbytes N\nhash H\n" (N: the bytes after
+ * the user block, H: h5_hash_mix of them, 16 hex digits), zero-padded to H5_SEAL_SIZE. */
+static void seal_text(const unsigned char *img, size_t n, char out[H5_SEAL_SIZE])
+{
+    memset(out, 0, H5_SEAL_SIZE);
+    snprintf(out, H5_SEAL_SIZE, "mpsfem-seal 1\nbytes %zu\nhash %016llx\n", n,
+             (unsigned long long)h5_hash_mix(H5_HASH_SEED, img, n));
+}
+
+/* HDF5 addresses are relative to the superblock, which HDF5 looks for at 0, 512, 1024 ...:
+ * an image written after a 512-byte user block opens as it is (h5jam does the same). */
+mf_status h5_commit_sealed(hid_t fid, const char *tmp, const char *final, mf_err *e)
+{
+    unsigned char *img;
+    size_t n;
+    MF_CHECK(e, image(fid, final, (void **)&img, &n, e));
+    unsigned char *out = malloc(H5_SEAL_SIZE + n);
+    if (!out) {
+        free(img);
+        return MF_ERR(e, MF_ENOMEM, "out of memory building %s (%zu bytes)", final, n);
+    }
+    seal_text(img, n, (char *)out);
+    memcpy(out + H5_SEAL_SIZE, img, n);
+    free(img);
+    mf_status st = write_atomic(tmp, final, out, H5_SEAL_SIZE + n, e);
+    free(out);
+    return st;
+}
+
+mf_status h5_open_sealed(const char *path, hid_t *fid, int *bad_seal, mf_err *e)
+{
+    *fid = -1;
+    *bad_seal = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return MF_ERR(e, MF_EIO, "cannot read %s: %s", path, strerror(errno));
+    unsigned char *img = NULL;
+    size_t n = 0, cap = 0;
+    int err = 0;
+    for (;;) {
+        if (n == cap) {
+            size_t nc = cap ? 2 * cap : 1 << 16;
+            unsigned char *b = nc > cap ? realloc(img, nc) : NULL;
+            if (!b) {
+                err = ENOMEM;
+                break;
+            }
+            img = b, cap = nc;
+        }
+        size_t r = fread(img + n, 1, cap - n, f);
+        n += r;
+        if (r == 0) {
+            err = ferror(f) ? EIO : 0;
+            break;
+        }
+    }
+    fclose(f);
+    mf_status st = MF_OK;
+    char seal[H5_SEAL_SIZE];
+    if (err)
+        st = MF_ERR(e, err == ENOMEM ? MF_ENOMEM : MF_EIO, "cannot read %s: %s", path, strerror(err));
+    else if (n < H5_SEAL_SIZE || memcmp(img, "mpsfem-seal ", 12)) {
+        *bad_seal = 2;
+        st = MF_ERR(e, MF_EINPUT, "no seal in its first %d bytes", H5_SEAL_SIZE);
+    } else {
+        seal_text(img + H5_SEAL_SIZE, n - H5_SEAL_SIZE, seal);
+        if (memcmp(seal, img, H5_SEAL_SIZE)) {
+            *bad_seal = 1;
+            char stored[64];
+            size_t k = 0;
+            for (; k + 1 < sizeof stored && img[k] && k < 60; k++)
+                stored[k] = img[k] == '\n' ? ' ' : (img[k] < 32 || img[k] > 126 ? '?' : (char)img[k]);
+            while (k > 0 && stored[k - 1] == ' ')
+                k--;
+            stored[k] = '\0';
+            st = MF_ERR(e, MF_EINPUT, "file seal: stored \"%s\", computed hash %016llx over %zu bytes", stored,
+                        (unsigned long long)h5_hash_mix(H5_HASH_SEED, img + H5_SEAL_SIZE, n - H5_SEAL_SIZE),
+                        n - H5_SEAL_SIZE);
+        }
+    }
+    if (!st) { /* HDF5 parses only the bytes the seal verified (its own copy of them) */
+        *fid = H5LTopen_file_image(img + H5_SEAL_SIZE, n - H5_SEAL_SIZE, 0);
+        if (*fid < 0)
+            st = MF_ERR(e, MF_EINPUT, "HDF5 cannot open the sealed image of %s", path);
+    }
     free(img);
     return st;
 }
@@ -206,6 +306,13 @@ mf_status h5_get_string(hid_t loc, const char *name, char **text, mf_err *e)
     hsize_t dims[1];
     if (H5LTfind_dataset(loc, name) <= 0 || H5LTget_dataset_info(loc, name, dims, &cls, &size) < 0 || cls != H5T_STRING)
         return MF_ERR(e, MF_EIO, "missing string dataset %s", name);
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    hsize_t storage = ds < 0 ? 0 : H5Dget_storage_size(ds);
+    if (ds >= 0)
+        H5Dclose(ds);
+    if (size > storage) /* a damaged type size: never allocate beyond what the file holds */
+        return MF_ERR(e, MF_EIO, "string dataset %s claims %zu bytes, the file holds %llu", name, size,
+                      (unsigned long long)storage);
     *text = calloc(size + 1, 1);
     if (!*text)
         return MF_ERR(e, MF_ENOMEM, "out of memory reading %s", name);
@@ -277,6 +384,8 @@ mf_status h5_attr_get_string(hid_t loc, const char *obj, const char *name, char 
     if (H5LTget_attribute_ndims(loc, obj, name, &rank) < 0 || H5LTget_attribute_info(loc, obj, name, dims, &cls, &sz) < 0 ||
         cls != H5T_STRING)
         return MF_ERR(e, MF_EIO, "missing string attribute %s of %s", name, obj);
+    if (sz > (1u << 20)) /* attributes here are names and hashes: a longer one is damage */
+        return MF_ERR(e, MF_EIO, "string attribute %s of %s claims %zu bytes", name, obj, sz);
     char *buf = calloc(sz + 1, 1);
     if (!buf)
         return MF_ERR(e, MF_ENOMEM, "out of memory");
@@ -286,5 +395,127 @@ mf_status h5_attr_get_string(hid_t loc, const char *obj, const char *name, char 
     }
     snprintf(v, nv, "%s", buf);
     free(buf);
+    return MF_OK;
+}
+
+/* ---- checked datasets and record hashes ------------------------------------------------ */
+
+uint64_t h5_hash_mix(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    uint64_t len = n;
+    for (int i = 0; i < 8; i++) {
+        h ^= (len >> (8 * i)) & 0xff;
+        h *= 0x100000001b3ULL;
+    }
+    while (n >= 8) {
+        uint64_t w;
+        memcpy(&w, b, 8);
+        h ^= w;
+        h *= 0x100000001b3ULL;
+        h ^= h >> 29;
+        b += 8;
+        n -= 8;
+    }
+    while (n--) {
+        h ^= *b++;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+mf_status h5_put_checked(hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m, int rank,
+                         const void *data, const char *units, mf_err *e)
+{
+    hsize_t dims[2] = {n, m};
+    hid_t sp = H5Screate_simple(rank, dims, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE), ds = -1;
+    mf_status st = sp < 0 || dcpl < 0 ? MF_ERR(e, MF_EIO, "HDF5: cannot make the dataspace of %s", name) : MF_OK;
+    if (!st && n * (rank == 2 ? m : 1) > 0) {
+        size_t row = esize * (rank == 2 ? m : 1);
+        hsize_t rows = (hsize_t)((1u << 20) / row);
+        rows = rows < 1 ? 1 : rows > n ? n : rows;
+        hsize_t chunk[2] = {rows, m};
+        if (H5Pset_chunk(dcpl, rank, chunk) < 0 || H5Pset_fletcher32(dcpl) < 0)
+            st = MF_ERR(e, MF_EIO, "HDF5: cannot set chunking and Fletcher32 on %s", name);
+    }
+    if (!st && (ds = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot create dataset %s (disk full?)", name);
+    if (!st && n * (rank == 2 ? m : 1) > 0 && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot write dataset %s (%zu values; disk full?)", name, n * (rank == 2 ? m : 1));
+    if (ds >= 0)
+        H5Dclose(ds);
+    if (!st && units && H5LTset_attribute_string(loc, name, "units", units) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot write the units of %s", name);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (sp >= 0)
+        H5Sclose(sp);
+    return st;
+}
+
+/* Shape of an open dataset; MF_EIO unless rank matches and the data fits in its storage. */
+static mf_status extent_of(hid_t ds, const char *name, int want_rank, size_t esize, size_t dims[2], mf_err *e)
+{
+    hid_t sp = H5Dget_space(ds);
+    int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+    hsize_t d[2] = {0, 1};
+    int ok = rank == want_rank && (rank == 1 || rank == 2) && H5Sget_simple_extent_dims(sp, d, NULL) >= 0;
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (!ok)
+        return MF_ERR(e, MF_EIO, "dataset %s has rank %d, expected %d", name, rank, want_rank);
+    if (rank == 1)
+        d[1] = 1;
+    /* bytes the extent claims, without overflow: beyond the storage, the counts are damage */
+    hsize_t storage = H5Dget_storage_size(ds);
+    if (d[0] && d[1] && (esize == 0 || d[1] > storage / esize || d[0] > storage / (esize * d[1])))
+        return MF_ERR(e, MF_EIO, "dataset %s claims %llu x %llu values, more than its %llu bytes in the file hold",
+                      name, (unsigned long long)d[0], (unsigned long long)d[1], (unsigned long long)storage);
+    dims[0] = (size_t)d[0];
+    dims[1] = (size_t)d[1];
+    return MF_OK;
+}
+
+mf_status h5_extent(hid_t loc, const char *name, int rank, size_t esize, size_t dims[2], mf_err *e)
+{
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    if (ds < 0)
+        return MF_ERR(e, MF_EIO, "missing dataset %s", name);
+    mf_status st = extent_of(ds, name, rank, esize, dims, e);
+    H5Dclose(ds);
+    return st;
+}
+
+mf_status h5_get_checked(hid_t loc, const char *name, hid_t type, size_t n, size_t m, int rank, void *data, mf_err *e)
+{
+    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
+    if (ds < 0)
+        return MF_ERR(e, MF_EIO, "missing dataset %s", name);
+    size_t dims[2], want = rank == 2 ? m : 1;
+    mf_status st = extent_of(ds, name, rank, H5Tget_size(type), dims, e);
+    if (!st && (dims[0] != n || dims[1] != want))
+        st = MF_ERR(e, MF_EIO, "dataset %s has the wrong shape (%zu x %zu, expected %zu x %zu)", name, dims[0], dims[1], n,
+                    want);
+    else if (!st && n * want > 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        st = MF_ERR(e, MF_EIO, "cannot read dataset %s (Fletcher32 checksum mismatch or truncated data)", name);
+    H5Dclose(ds);
+    return st;
+}
+
+mf_status h5_attr_put_hex(hid_t loc, const char *name, unsigned long long v, mf_err *e)
+{
+    char buf[32];
+    snprintf(buf, sizeof buf, "%016llx", v);
+    return h5_attr_put_string(loc, ".", name, buf, e);
+}
+
+mf_status h5_attr_get_hex(hid_t loc, const char *name, unsigned long long *v, mf_err *e)
+{
+    char buf[32], *end;
+    MF_CHECK(e, h5_attr_get_string(loc, ".", name, buf, sizeof buf, e));
+    errno = 0;
+    *v = strtoull(buf, &end, 16);
+    if (errno || *end || end == buf)
+        return MF_ERR(e, MF_EIO, "attribute %s is not a hex hash: '%s'", name, buf);
     return MF_OK;
 }

@@ -74,31 +74,7 @@ int ckpt_resume_key_ok(const char *a)
     return resume_key(k, (size_t)(eq - k));
 }
 
-/* ---- record hash: 64-bit, word-wise FNV-style, over every value in a fixed order ------ */
-
-static uint64_t mix(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    uint64_t len = n;
-    for (int i = 0; i < 8; i++) {
-        h ^= (len >> (8 * i)) & 0xff;
-        h *= 0x100000001b3ULL;
-    }
-    while (n >= 8) {
-        uint64_t w;
-        memcpy(&w, b, 8);
-        h ^= w;
-        h *= 0x100000001b3ULL;
-        h ^= h >> 29;
-        b += 8;
-        n -= 8;
-    }
-    while (n--) {
-        h ^= *b++;
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
+/* ---- record hash: h5_hash_mix over every value in a fixed order ------------------------- */
 
 typedef struct rec {               /* the values of a checkpoint, in hash order */
     const ckpt_ident *id;
@@ -114,32 +90,32 @@ typedef struct rec {               /* the values of a checkpoint, in hash order 
 
 static uint64_t rec_hash(const rec *r)
 {
-    uint64_t h = 0xcbf29ce484222325ULL;
+    uint64_t h = H5_HASH_SEED;
     const ckpt_state *s = r->st;
     size_t np = (size_t)r->np;
-    h = mix(h, r->id->case_name, strlen(r->id->case_name));
-    h = mix(h, r->id->model, strlen(r->id->model));
-    h = mix(h, &r->id->model_hash, sizeof r->id->model_hash);
-    h = mix(h, &r->id->spec_hash, sizeof r->id->spec_hash);
+    h = h5_hash_mix(h, r->id->case_name, strlen(r->id->case_name));
+    h = h5_hash_mix(h, r->id->model, strlen(r->id->model));
+    h = h5_hash_mix(h, &r->id->model_hash, sizeof r->id->model_hash);
+    h = h5_hash_mix(h, &r->id->spec_hash, sizeof r->id->spec_hash);
     int ints[] = {r->dim, r->np, r->nescaped, r->nprobe, r->nsamples, s->snap, s->ppe_max, s->warnings, s->ppe_warn,
                   s->last.ppe_iter, s->last.nunknown, s->last.nsurface, s->last.rebuilt, s->last.escaped_now, s->last.wall_fixed};
     long long ll[] = {s->step, s->steps, s->rebuilds, s->ppe_sum, s->wall_fixed};
     double d[] = {s->t, s->next_out, s->next_snap, s->dt_min, s->dt_max, s->last.ppe_relres, s->last.vmax, s->last.amax};
-    h = mix(h, ints, sizeof ints);
-    h = mix(h, ll, sizeof ll);
-    h = mix(h, d, sizeof d);
-    h = mix(h, r->x, 3 * np * sizeof *r->x);
-    h = mix(h, r->v, 3 * np * sizeof *r->v);
-    h = mix(h, r->p, np * sizeof *r->p);
-    h = mix(h, r->X0, 3 * np * sizeof *r->X0);
-    h = mix(h, r->xb, 3 * np * sizeof *r->xb);
-    h = mix(h, r->type, np);
-    h = mix(h, r->need, np);
-    h = mix(h, r->pid, np * sizeof *r->pid);
-    h = mix(h, r->sid, np * sizeof *r->sid);
-    h = mix(h, r->time, (size_t)r->nsamples * sizeof *r->time);
-    h = mix(h, r->val, (size_t)r->nsamples * (size_t)r->nprobe * sizeof *r->val);
-    h = mix(h, r->spec, strlen(r->spec));
+    h = h5_hash_mix(h, ints, sizeof ints);
+    h = h5_hash_mix(h, ll, sizeof ll);
+    h = h5_hash_mix(h, d, sizeof d);
+    h = h5_hash_mix(h, r->x, 3 * np * sizeof *r->x);
+    h = h5_hash_mix(h, r->v, 3 * np * sizeof *r->v);
+    h = h5_hash_mix(h, r->p, np * sizeof *r->p);
+    h = h5_hash_mix(h, r->X0, 3 * np * sizeof *r->X0);
+    h = h5_hash_mix(h, r->xb, 3 * np * sizeof *r->xb);
+    h = h5_hash_mix(h, r->type, np);
+    h = h5_hash_mix(h, r->need, np);
+    h = h5_hash_mix(h, r->pid, np * sizeof *r->pid);
+    h = h5_hash_mix(h, r->sid, np * sizeof *r->sid);
+    h = h5_hash_mix(h, r->time, (size_t)r->nsamples * sizeof *r->time);
+    h = h5_hash_mix(h, r->val, (size_t)r->nsamples * (size_t)r->nprobe * sizeof *r->val);
+    h = h5_hash_mix(h, r->spec, strlen(r->spec));
     return h;
 }
 
@@ -248,68 +224,17 @@ static void prune(const char *rundir, int keep)
     free(steps);
 }
 
-/* ---- datasets: chunked, Fletcher32 ------------------------------------------------------ */
-
-/* A dataset [n] (rank 1) or [n][m] (rank 2, m may be 0); chunks of about 1 MiB. */
-static mf_status put_r(hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m, int rank,
-                       const void *data, const char *units, mf_err *e)
-{
-    hsize_t dims[2] = {n, m};
-    hid_t sp = H5Screate_simple(rank, dims, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE), ds = -1;
-    mf_status st = sp < 0 || dcpl < 0 ? MF_ERR(e, MF_EIO, "HDF5: cannot make the dataspace of %s", name) : MF_OK;
-    if (!st && n * (rank == 2 ? m : 1) > 0) {
-        size_t row = esize * (rank == 2 ? m : 1);
-        hsize_t rows = (hsize_t)((1u << 20) / row);
-        rows = rows < 1 ? 1 : rows > n ? n : rows;
-        hsize_t chunk[2] = {rows, m};
-        if (H5Pset_chunk(dcpl, rank, chunk) < 0 || H5Pset_fletcher32(dcpl) < 0)
-            st = MF_ERR(e, MF_EIO, "HDF5: cannot set chunking and Fletcher32 on %s", name);
-    }
-    if (!st && (ds = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0)
-        st = MF_ERR(e, MF_EIO, "cannot create dataset %s (disk full?)", name);
-    if (!st && n * (rank == 2 ? m : 1) > 0 && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        st = MF_ERR(e, MF_EIO, "cannot write dataset %s (%zu values; disk full?)", name, n * (rank == 2 ? m : 1));
-    if (ds >= 0)
-        H5Dclose(ds);
-    if (!st && units && H5LTset_attribute_string(loc, name, "units", units) < 0)
-        st = MF_ERR(e, MF_EIO, "cannot write the units of %s", name);
-    if (dcpl >= 0)
-        H5Pclose(dcpl);
-    if (sp >= 0)
-        H5Sclose(sp);
-    return st;
-}
+/* ---- datasets: chunked, Fletcher32 (common/h5.c) --------------------------------------------- */
 
 static mf_status put(hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m, const void *data,
                      const char *units, mf_err *e)
 {
-    return put_r(loc, name, type, esize, n, m, m ? 2 : 1, data, units, e);
-}
-
-static mf_status get_r(hid_t loc, const char *name, hid_t type, size_t n, size_t m, int want_rank, void *data,
-                       mf_err *e)
-{
-    hid_t ds = H5Dopen2(loc, name, H5P_DEFAULT);
-    if (ds < 0)
-        return MF_ERR(e, MF_EIO, "missing dataset %s", name);
-    hid_t sp = H5Dget_space(ds);
-    int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
-    hsize_t dims[2] = {0, 0};
-    mf_status st = MF_OK;
-    if (rank != want_rank || H5Sget_simple_extent_dims(sp, dims, NULL) < 0 || dims[0] != n ||
-        (rank == 2 && dims[1] != m))
-        st = MF_ERR(e, MF_EIO, "dataset %s has the wrong shape (expected %zu x %zu)", name, n, rank == 2 ? m : 1);
-    else if (n * (rank == 2 ? m : 1) > 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        st = MF_ERR(e, MF_EIO, "cannot read dataset %s (Fletcher32 checksum mismatch or truncated data)", name);
-    if (sp >= 0)
-        H5Sclose(sp);
-    H5Dclose(ds);
-    return st;
+    return h5_put_checked(loc, name, type, esize, n, m, m ? 2 : 1, data, units, e);
 }
 
 static mf_status get(hid_t loc, const char *name, hid_t type, size_t n, size_t m, void *data, mf_err *e)
 {
-    return get_r(loc, name, type, n, m, m ? 2 : 1, data, e);
+    return h5_get_checked(loc, name, type, n, m, m ? 2 : 1, data, e);
 }
 
 /* ---- attributes -------------------------------------------------------------------------- */
@@ -331,24 +256,6 @@ static mf_status get_ll(hid_t loc, const char *obj, const char *name, long long 
         H5LTget_attribute_info(loc, obj, name, dims, &cls, &sz) < 0 || (rank && dims[0] != 1) ||
         H5LTget_attribute_long_long(loc, obj, name, v) < 0)
         return MF_ERR(e, MF_EIO, "missing attribute %s of %s", name, obj);
-    return MF_OK;
-}
-
-static mf_status put_hex(hid_t loc, const char *name, unsigned long long v, mf_err *e)
-{
-    char buf[32];
-    snprintf(buf, sizeof buf, "%016llx", v);
-    return h5_attr_put_string(loc, ".", name, buf, e);
-}
-
-static mf_status get_hex(hid_t loc, const char *name, unsigned long long *v, mf_err *e)
-{
-    char buf[32], *end;
-    MF_CHECK(e, h5_attr_get_string(loc, ".", name, buf, sizeof buf, e));
-    errno = 0;
-    *v = strtoull(buf, &end, 16);
-    if (errno || *end || end == buf)
-        return MF_ERR(e, MF_EIO, "attribute %s is not a hex hash: '%s'", name, buf);
     return MF_OK;
 }
 
@@ -398,9 +305,9 @@ static mf_status write_body(hid_t f, const rec *r, mf_err *e)
     MF_CHECK(e, h5_attr_put_string(f, ".", "mpsfem_version", MPSFEM_VERSION, e));
     MF_CHECK(e, h5_attr_put_string(f, ".", "case", r->id->case_name, e));
     MF_CHECK(e, h5_attr_put_string(f, ".", "model", r->id->model, e));
-    MF_CHECK(e, put_hex(f, "model_hash", r->id->model_hash, e));
-    MF_CHECK(e, put_hex(f, "spec_hash", r->id->spec_hash, e));
-    MF_CHECK(e, put_hex(f, "record_hash", rec_hash(r), e));
+    MF_CHECK(e, h5_attr_put_hex(f, "model_hash", r->id->model_hash, e));
+    MF_CHECK(e, h5_attr_put_hex(f, "spec_hash", r->id->spec_hash, e));
+    MF_CHECK(e, h5_attr_put_hex(f, "record_hash", rec_hash(r), e));
     int sizes[] = {r->dim, r->np, r->nprobe, r->nsamples};
     const char *snames[] = {"dim", "np", "nprobe", "nsamples"};
     for (int k = 0; k < 4; k++)
@@ -445,7 +352,7 @@ static mf_status write_body(hid_t f, const rec *r, mf_err *e)
     MF_CHECK(e, h5_group(f, "probes", &g, e));
     st = put(g, "time", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, 0, r->time, "s", e);
     if (!st)
-        st = put_r(g, "values", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, (size_t)r->nprobe, 2, r->val, NULL, e);
+        st = h5_put_checked(g, "values", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, (size_t)r->nprobe, 2, r->val, NULL, e);
     H5Gclose(g);
     return st;
 }
@@ -510,10 +417,10 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
                       CKPT_SCHEMA_VERSION);
     MF_CHECK(e, h5_attr_get_string(f, ".", "case", d->id.case_name, sizeof d->id.case_name, e));
     MF_CHECK(e, h5_attr_get_string(f, ".", "model", d->id.model, sizeof d->id.model, e));
-    MF_CHECK(e, get_hex(f, "model_hash", &d->id.model_hash, e));
-    MF_CHECK(e, get_hex(f, "spec_hash", &d->id.spec_hash, e));
+    MF_CHECK(e, h5_attr_get_hex(f, "model_hash", &d->id.model_hash, e));
+    MF_CHECK(e, h5_attr_get_hex(f, "spec_hash", &d->id.spec_hash, e));
     unsigned long long want;
-    MF_CHECK(e, get_hex(f, "record_hash", &want, e));
+    MF_CHECK(e, h5_attr_get_hex(f, "record_hash", &want, e));
     int *sizes[] = {&d->dim, &d->np, &d->nprobe, &d->nsamples};
     const char *snames[] = {"dim", "np", "nprobe", "nsamples"};
     for (int k = 0; k < 4; k++) {
@@ -533,6 +440,26 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     }
     MF_CHECK(e, h5_attr_get_int(f, "state", "nescaped", &d->nescaped, 1, e));
     size_t np = (size_t)d->np, ns = (size_t)d->nsamples, npr = (size_t)d->nprobe;
+    /* Every stored count against the extents of the datasets it sizes, and those against the
+     * bytes the file holds (h5_extent), before anything is allocated from it: a damaged or
+     * crafted count makes the checkpoint unusable (MF_EIO, the fallback goes on), never a
+     * huge allocation. */
+    static const struct {
+        const char *name;
+        size_t esize;
+        char rows;  /* 'p' np, 's' nsamples */
+        int cols;   /* 1 (rank 1), 3, or -1: nprobe */
+    } DS[] = {{"particles/position", 8, 'p', 3}, {"particles/velocity", 8, 'p', 3}, {"particles/pressure", 8, 'p', 1},
+              {"particles/X0", 8, 'p', 3},       {"particles/xb", 8, 'p', 3},       {"particles/type", 1, 'p', 1},
+              {"particles/need", 1, 'p', 1},     {"particles/id", 4, 'p', 1},       {"particles/sid", 4, 'p', 1},
+              {"probes/time", 8, 's', 1},        {"probes/values", 8, 's', -1}};
+    for (size_t k = 0; k < sizeof DS / sizeof *DS; k++) {
+        size_t dims[2], rows = DS[k].rows == 'p' ? np : ns, cols = DS[k].cols < 0 ? npr : (size_t)DS[k].cols;
+        MF_CHECK(e, h5_extent(f, DS[k].name, DS[k].cols == 1 ? 1 : 2, DS[k].esize, dims, e));
+        if (dims[0] != rows || dims[1] != cols)
+            return MF_ERR(e, MF_EIO, "its counts (np %d, nsamples %d, nprobe %d) do not match dataset %s (%zu x %zu)",
+                          d->np, d->nsamples, d->nprobe, DS[k].name, dims[0], dims[1]);
+    }
     d->x = malloc(3 * np * sizeof *d->x + 1);
     d->v = malloc(3 * np * sizeof *d->v + 1);
     d->p = malloc(np * sizeof *d->p + 1);
@@ -556,7 +483,7 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     MF_CHECK(e, get(f, "particles/id", H5T_NATIVE_INT, np, 0, d->pid, e));
     MF_CHECK(e, get(f, "particles/sid", H5T_NATIVE_INT, np, 0, d->sid, e));
     MF_CHECK(e, get(f, "probes/time", H5T_NATIVE_DOUBLE, ns, 0, d->time, e));
-    MF_CHECK(e, get_r(f, "probes/values", H5T_NATIVE_DOUBLE, ns, npr, 2, d->val, e));
+    MF_CHECK(e, h5_get_checked(f, "probes/values", H5T_NATIVE_DOUBLE, ns, npr, 2, d->val, e));
     rec r = {.id = &d->id, .st = &d->st, .dim = d->dim, .np = d->np, .nescaped = d->nescaped, .nprobe = d->nprobe,
              .nsamples = d->nsamples, .x = d->x, .v = d->v, .p = d->p, .X0 = d->X0, .xb = d->xb, .type = d->type,
              .need = d->need, .pid = d->pid, .sid = d->sid, .time = d->time, .val = d->val, .spec = d->spec};
