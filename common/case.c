@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -249,8 +248,8 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
                 snprintf(c->motion_file, sizeof c->motion_file, "%.*s/%s", (int)(slash - s->file), s->file, mf);
             else
                 snprintf(c->motion_file, sizeof c->motion_file, "%s", mf);
-            if (access(c->motion_file, R_OK))
-                spec_error(s, spec_keyline(s, ms, "file"), "[motion] file: cannot read '%s'", c->motion_file);
+            /* not opened here: mpsfem-pre checks and reads it (the table is bound into the
+             * model); the solver parses the model's spec and never needs the file */
         }
     }
     if (c->motion == MOTION_ROLL && c->amplitude == 0)

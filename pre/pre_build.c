@@ -1,9 +1,14 @@
 /* pre_build.c - particle lattice, wall shell, baffles and plate meshes.  See pre_build.h. */
 #include "pre_build.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "h5.h"
+#include "mtable.h"
 
 typedef struct growbuf {
     int n, cap;
@@ -162,6 +167,38 @@ static mf_status build_mesh(const mf_case *c, int s, model_structure *p, mf_err 
     return MF_OK;
 }
 
+/* Read the table-motion CSV at path, parse it (mtable_parse: rows in SI units) and bind it
+ * into the model with its path and the hash of its bytes, so that the solver never opens it. */
+static mf_status bind_motion_table(const char *path, mf_model *m, mf_err *e)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return MF_ERR(e, MF_EIO, "cannot read motion table %s: %s", path, strerror(errno));
+    size_t n = 0, cap = 1 << 16;
+    char *buf = malloc(cap);
+    while (buf && (n += fread(buf + n, 1, cap - n, f)) == cap) {
+        char *b = cap < ((size_t)1 << 31) ? realloc(buf, cap *= 2) : NULL;
+        if (!b)
+            free(buf);
+        buf = b;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!buf)
+        return MF_ERR(e, MF_ENOMEM, "out of memory reading motion table %s", path);
+    if (bad) {
+        free(buf);
+        return MF_ERR(e, MF_EIO, "cannot read motion table %s", path);
+    }
+    mf_status st = mtable_parse(path, buf, n, &m->motion, e);
+    m->motion_source_hash = h5_hash_mix(H5_HASH_SEED, buf, n);
+    free(buf);
+    if (st)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    snprintf(m->motion_source, sizeof m->motion_source, "%s", path);
+    return MF_OK;
+}
+
 mf_status pre_build(const mf_case *c, const char *spec_text, mf_model *m, pre_report *r, mf_err *e)
 {
     memset(m, 0, sizeof *m);
@@ -262,11 +299,15 @@ mf_status pre_build(const mf_case *c, const char *spec_text, mf_model *m, pre_re
         return MF_ERR(e, MF_ENOMEM, "out of memory");
     }
     strcpy(m->spec_text, spec_text);
-    m->hash = spec_hash(spec_text);
     for (int s = 0; s < c->nstruct; s++)
         if (build_mesh(c, s, &m->st[s], e)) {
             model_release(m);
             return mf_err_frame(e, __FILE__, __LINE__, __func__);
         }
+    if (c->motion == MOTION_TABLE && bind_motion_table(c->motion_file, m, e)) {
+        model_release(m);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    m->hash = model_identity(m);
     return MF_OK;
 }

@@ -7,7 +7,8 @@
  * outside the tank interior form the wall shell: the first wall_layers are wall particles
  * (solved), the next dummy_layers dummy particles (number density only); without a roof the
  * shell stops at wall_height.  Baffles replace the fluid cells within layers * l0 / 2 of their
- * plane by wall particles.
+ * plane by wall particles.  A table motion's CSV (case.motion_file) is read and parsed here
+ * and bound into the model (mf_model.motion), so that the solver never opens it.
  */
 #ifndef MF_PRE_BUILD_H
 #define MF_PRE_BUILD_H

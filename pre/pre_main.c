@@ -2,11 +2,13 @@
  * of every pipeline.  Exit codes: 0 ok, 2 bad input or usage, 3 I/O, 5 out of memory. */
 #define _DEFAULT_SOURCE /* realpath, PATH_MAX */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "case.h"
 #include "model.h"
@@ -102,6 +104,13 @@ int main(int argc, char **argv)
     memset(&c, 0, sizeof c);
     mf_status st = case_load(&c, &s, path, NULL, nset, sets, 0, &e);
     free(sets);
+    /* the table-motion CSV is read here only (bound into the model): a missing one is a
+     * problem of the case file, at its line, with the others */
+    if ((st == MF_OK || st == MF_EINPUT) && c.motion == MOTION_TABLE && c.motion_file[0] && access(c.motion_file, R_OK)) {
+        spec_error(&s, spec_keyline(&s, spec_nth(&s, "motion", 0), "file"), "[motion] file: cannot read '%s': %s",
+                   c.motion_file, strerror(errno));
+        st = MF_ERR(&e, MF_EINPUT, "%s: %d problem%s in the case spec", path, s.nerr, s.nerr == 1 ? "" : "s");
+    }
     if (st) {
         spec_print_errors(&s, PROG);
         mf_err_print(&e, PROG);
@@ -109,7 +118,7 @@ int main(int argc, char **argv)
         case_release(&c);
         return mf_err_exit_code(&e);
     }
-    if (c.motion == MOTION_TABLE) { /* the solver reads the spec from the model: record an absolute path */
+    if (c.motion == MOTION_TABLE) { /* for the record (the solver uses the table bound into the model) */
         char abs[PATH_MAX], set[PATH_MAX + 32];
         if (realpath(c.motion_file, abs)) {
             snprintf(set, sizeof set, "motion.file=%s", abs);

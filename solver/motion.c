@@ -1,17 +1,13 @@
 /* motion.c - tank motion laws.  See motion.h. */
-#define _POSIX_C_SOURCE 200809L
 #include "motion.h"
-#include "mtable.h"
 
-#include <errno.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
 
-mf_status motion_init(motion *m, const mf_case *c, mf_err *e)
+mf_status motion_init(motion *m, const mf_case *c, const mtable *tab, mf_err *e)
 {
     memset(m, 0, sizeof *m);
     m->type = c->motion;
@@ -21,32 +17,15 @@ mf_status motion_init(motion *m, const mf_case *c, mf_err *e)
     m->T = c->period;
     if (m->type != MOTION_TABLE)
         return MF_OK;
-    FILE *f = fopen(c->motion_file, "rb");
-    if (!f)
-        return MF_ERR(e, MF_EIO, "cannot read motion table %s: %s", c->motion_file, strerror(errno));
-    size_t n = 0, cap = 1 << 16;
-    char *buf = malloc(cap);
-    while (buf && (n += fread(buf + n, 1, cap - n, f)) == cap) {
-        char *b = realloc(buf, cap *= 2);
-        if (!b)
-            free(buf);
-        buf = b;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf)
-        return MF_ERR(e, MF_ENOMEM, "out of memory reading %s", c->motion_file);
-    if (bad) {
-        free(buf);
-        return MF_ERR(e, MF_EIO, "cannot read motion table %s", c->motion_file);
-    }
-    mtable t;
-    mf_status st = mtable_parse(c->motion_file, buf, n, &t, e);
-    free(buf);
-    if (st)
-        return st;
-    m->n = t.n;
-    m->tab = t.tab;
+    if (!tab || tab->n < 2 || !tab->tab)
+        return MF_ERR(e, MF_EINPUT,
+                      "the case moves the tank by a table but the model holds none (%d rows): rebuild it with mpsfem-pre",
+                      tab ? tab->n : 0);
+    m->tab = malloc((size_t)tab->n * MTABLE_COLS * sizeof *m->tab);
+    if (!m->tab)
+        return MF_ERR(e, MF_ENOMEM, "out of memory for the motion table (%d rows)", tab->n);
+    memcpy(m->tab, tab->tab, (size_t)tab->n * MTABLE_COLS * sizeof *m->tab);
+    m->n = tab->n;
     return MF_OK;
 }
 

@@ -3,12 +3,15 @@
  * The pose maps a tank-frame point X to the earth frame: x = R(t) (X - a) + a + d(t), a the
  * axis point.  Roll: R = rotation about z by theta(t) = alpha(t) theta0 sin(2 pi t / T),
  * alpha(t) = 0.5 (1 + tanh(2 pi t / T - pi)) for t < T (tanh ramp), 1 after; d = 0.  Table:
- * translation and angles (Rz Ry Rx) interpolated linearly from a CSV time series.
+ * translation and angles (Rz Ry Rx) interpolated linearly from a CSV time series, parsed by
+ * mpsfem-pre and bound into the model (mf_model.motion): the solver never opens the CSV, so an
+ * edited or deleted file cannot change a run or its --resume.
  */
 #ifndef MF_MOTION_H
 #define MF_MOTION_H
 
 #include "case.h"
+#include "mtable.h"
 
 typedef struct motion {
     int type, ramp;
@@ -17,7 +20,9 @@ typedef struct motion {
     double *tab;      /* [n][7]: t, x, y, z, rx, ry, rz (s, m, rad) */
 } motion;
 
-mf_status motion_init(motion *m, const mf_case *c, mf_err *e);
+/* The motion of case c; a table motion copies tab (the model's, mf_model.motion), and a
+ * table case without one is MF_EINPUT. */
+mf_status motion_init(motion *m, const mf_case *c, const mtable *tab, mf_err *e);
 void motion_release(motion *m);
 
 /* R (row-major 3x3) and d at time t. */

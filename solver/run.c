@@ -155,7 +155,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     motion mo;
     mps_sys s;
     runio_probes pr = {0};
-    MF_CHECK(e, motion_init(&mo, c, e));
+    MF_CHECK(e, motion_init(&mo, c, &m->motion, e));
     mf_status st = mps_init(&s, m, c, e);
     if (st) {
         motion_release(&mo);
@@ -500,7 +500,10 @@ static char *read_text(const char *path)
 }
 
 /* The newest checkpoint of rundir that reads back and verifies.  Unusable newer ones are
- * reported by name and renamed to *.corrupt (kept for inspection, out of the rotation). */
+ * reported by name and renamed to *.corrupt (kept for inspection, out of the rotation).  One
+ * that cannot be read for want of memory (its counts are checked against the file before
+ * anything is allocated, ckpt_read) is reported and skipped but keeps its name: it is not
+ * damaged, and an older one may still fit; when none can be read the error is that one. */
 static mf_status find_checkpoint(const char *rundir, ckpt_data *d, char *path, size_t npath, mf_err *e)
 {
     int n;
@@ -509,7 +512,8 @@ static mf_status find_checkpoint(const char *rundir, ckpt_data *d, char *path, s
     if (n == 0)
         return MF_ERR(e, MF_EINPUT, "%s/ckpt holds no checkpoint: nothing to resume (start the run with -o %s)", rundir,
                       rundir);
-    int nbad = 0;
+    int nbad = 0, nmem = 0;
+    mf_err emem;
     mf_status st = MF_EIO;
     for (int i = 0; i < n && st; i++) {
         ckpt_path(path, npath, rundir, steps[i]);
@@ -517,10 +521,11 @@ static mf_status find_checkpoint(const char *rundir, ckpt_data *d, char *path, s
         mf_err_clear(&e1);
         st = ckpt_read(path, d, &e1);
         if (st == MF_ENOMEM) {
-            *e = e1;
-            break;
-        }
-        if (st) {
+            if (!nmem++)
+                emem = e1;
+            fprintf(stderr, "mpsfem-solver: warning: checkpoint %s cannot be read now: %s; %s\n", path, e1.msg,
+                    i + 1 < n ? "trying the previous one" : "no older one");
+        } else if (st) {
             char bad[sizeof ((run_report *)0)->ckpt + 16];
             snprintf(bad, sizeof bad, "%s.corrupt", path);
             int moved = !rename(path, bad);
@@ -530,6 +535,10 @@ static mf_status find_checkpoint(const char *rundir, ckpt_data *d, char *path, s
         }
     }
     free(steps);
+    if (st && nmem) {
+        *e = emem;
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
     if (st == MF_EIO)
         return MF_ERR(e, MF_EIO, "no valid checkpoint in %s/ckpt (%d unusable)", rundir, nbad);
     return st ? mf_err_frame(e, __FILE__, __LINE__, __func__) : MF_OK;

@@ -3,7 +3,8 @@
 # summary.txt except the wall-time lines), also after SIGKILL at random moments (during
 # checkpoint writes too), after SIGTERM (exit 4), with a truncated or byte-flipped newest
 # checkpoint (reported by name, the previous one used), and after a failed checkpoint write
-# (file-size limit, a file in place of the folder).  Checkpoints of another case or of a
+# (file-size limit, a file in place of the folder), with implausible counts (np, nsamples:
+# checked before allocating).  Checkpoints of another case or of a
 # rebuilt model, and trajectory-changing --set on resume, are refused (exit 2).
 # One thread: results are the same with 2 (test_determinism.sh), and OpenMP with 2 threads
 # on a machine whose other core is busy runs many times slower.
@@ -147,6 +148,25 @@ for how in truncated spec q1 q2 q3; do
     same "$how: resumed (from the previous checkpoint if reported) = uninterrupted" "$TMP/k_ref" "$d"
 done
 [ $caught -ge 1 ] && ok "byte flips in the particle data caught ($caught of 3)" || ko "byte flips in the particle data caught" "none of 3"
+
+# ---- implausible counts in the newest checkpoint (np, nsamples set huge with h5py): checked
+# against the datasets' extents before anything is allocated, so the checkpoint is reported
+# by name and renamed *.corrupt, and the previous one used (before: a 21 GB allocation, and on
+# its failure no fallback at all)
+for attr in np nsamples; do
+    d="$TMP/n_$attr"
+    rm -rf "$d" && cp -r "$p" "$d"
+    /usr/bin/python3 -c "import h5py, numpy
+f = h5py.File('$d/ckpt/$new', 'r+'); f.attrs['$attr'] = numpy.array([900000000], dtype='i4'); f.close()" ||
+        { ko "huge $attr: set with h5py" "failed"; continue; }
+    resume "$d" --set time.end=0.1 || continue
+    if grep -q "checkpoint $d/ckpt/$new is unusable: .*do not match dataset" "$d.rerr" && [ -f "$d/ckpt/$new.corrupt" ]; then
+        ok "huge $attr in the newest checkpoint: reported by name, renamed *.corrupt"
+    else
+        ko "huge $attr in the newest checkpoint: reported by name, renamed *.corrupt" "$(cat "$d.rerr"); $(ls "$d/ckpt")"
+    fi
+    same "huge $attr: resumed from the previous checkpoint = uninterrupted" "$TMP/k_ref" "$d"
+done
 
 # ---- refusals: another case's checkpoint, a rebuilt model, a trajectory-changing --set
 run "$TMP/x_db" "$TMP/db4.h5" $K --set time.end=0.02

@@ -54,7 +54,7 @@ static int setup(scene *sc, const char *path, int nset, char **sets)
     int st = pre_build(&sc->c, text, &sc->m, &r, &e);
     free(text);
     spec_release(&sp);
-    if (st || motion_init(&sc->mo, &sc->c, &e) || mps_init(&sc->s, &sc->m, &sc->c, &e)) {
+    if (st || motion_init(&sc->mo, &sc->c, &sc->m.motion, &e) || mps_init(&sc->s, &sc->m, &sc->c, &e)) {
         fprintf(stderr, "unit_mps: %s\n", e.msg);
         return -1;
     }
