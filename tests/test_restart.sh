@@ -152,14 +152,16 @@ done
 # ---- implausible counts in the newest checkpoint (np, nsamples set huge with h5py): checked
 # against the datasets' extents before anything is allocated, so the checkpoint is reported
 # by name and renamed *.corrupt, and the previous one used (before: a 21 GB allocation, and on
-# its failure no fallback at all)
+# its failure no fallback at all; now such a failure skips to the previous one too)
 for attr in np nsamples; do
     d="$TMP/n_$attr"
     rm -rf "$d" && cp -r "$p" "$d"
     /usr/bin/python3 -c "import h5py, numpy
 f = h5py.File('$d/ckpt/$new', 'r+'); f.attrs['$attr'] = numpy.array([900000000], dtype='i4'); f.close()" ||
         { ko "huge $attr: set with h5py" "failed"; continue; }
-    resume "$d" --set time.end=0.1 || continue
+    # under a 4 GB address-space limit, so that an allocation from the count would fail here
+    prlimit --as=4000000000 $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.rerr" ||
+        { ko "huge $attr: resume" "$(cat "$d.rerr")"; continue; }
     if grep -q "checkpoint $d/ckpt/$new is unusable: .*do not match dataset" "$d.rerr" && [ -f "$d/ckpt/$new.corrupt" ]; then
         ok "huge $attr in the newest checkpoint: reported by name, renamed *.corrupt"
     else
