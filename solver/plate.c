@@ -319,13 +319,18 @@ static mf_status build(const plate_desc *d, const double *dt, plate **out, mf_er
 
 /* ---- factorization and solves ---- */
 
+/* Analyse and factor A into *L; *count (if not NULL) counts the calls of cholmod_factorize,
+ * so that plate_nfactor reports the factorizations made, not the ones intended. */
 static mf_status factor(plate *p, cholmod_sparse *A, cholmod_factor **L, const char *what,
-                        mf_err *e)
+                        int *count, mf_err *e)
 {
     *L = cholmod_analyze(A, &p->c);
     if (!*L)
         return chol_fail(p, what, e);
-    if (!cholmod_factorize(A, *L, &p->c))
+    int ok = cholmod_factorize(A, *L, &p->c);
+    if (count)
+        (*count)++;
+    if (!ok)
         return chol_fail(p, what, e);
     if (p->c.status == CHOLMOD_NOT_POSDEF)
         return MF_ERR(e, MF_ENUM,
@@ -342,7 +347,7 @@ static mf_status factor_K(plate *p, mf_err *e)
     if (p->LK)
         return MF_OK;
     MF_CHECK(e, check_supported(&p->d, e));
-    MF_CHECK(e, factor(p, p->K, &p->LK, "stiffness matrix K", e));
+    MF_CHECK(e, factor(p, p->K, &p->LK, "stiffness matrix K", NULL, e));
     return MF_OK;
 }
 
@@ -398,14 +403,13 @@ mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
     double r1 = d->rayleigh_a1, r2 = d->rayleigh_a2;
     double alpha[2] = {1.0 + p->a1 * r2, 0.0}, betam[2] = {p->a0 + p->a1 * r1, 0.0};
     cholmod_sparse *Keff = cholmod_add(p->K, p->M, alpha, betam, 1, 1, &p->c);
-    mf_status st = Keff ? factor(p, Keff, &p->Leff, "effective stiffness Keff", e)
+    mf_status st = Keff ? factor(p, Keff, &p->Leff, "effective stiffness Keff", &p->nfactor, e)
                         : chol_fail(p, "forming Keff", e);
     cholmod_free_sparse(&Keff, &p->c);
     if (st != MF_OK) {
         plate_free(&p);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
     }
-    p->nfactor = 1;
     *out = p;
     return MF_OK;
 }

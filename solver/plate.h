@@ -53,7 +53,7 @@ void plate_free(plate **p);
 
 int plate_nnodes(const plate *p);
 int plate_ndof(const plate *p);   /* generalized dofs, constrained ones included */
-int plate_nfactor(const plate *p); /* factorizations of Keff so far (1 after plate_new) */
+int plate_nfactor(const plate *p); /* calls of cholmod_factorize on Keff so far (1 after plate_new) */
 
 /* Generalized load vector F[ndof] from nodal transverse forces fnode[nnodes] (N) and
  * nodal pressures pnode[nnodes] (Pa, interpolated bilinearly / linearly in each element and

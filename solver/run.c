@@ -439,10 +439,12 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         *e = e2, st = st2;
     if (!st && !o->quiet) {
         double wall = now() - rs.wall0;
+        int once = 0; /* plates whose Keff cholmod_factorize saw exactly once */
+        for (int k = 0; k < ns; k++)
+            once += plate_nfactor(pl[k]) == 1;
         fprintf(stderr, "mpsfem-solver: done: structure-only scene, %d plate%s, %ld steps to t = %.6g s in %.2f s "
                         "(%.1f ms per 1000 steps); Keff factored once per plate: %s\n",
-                ns, ns == 1 ? "" : "s", step, t, wall, step ? 1e6 * wall / step : 0.0,
-                ns && plate_nfactor(pl[0]) == 1 ? "yes" : "no");
+                ns, ns == 1 ? "" : "s", step, t, wall, step ? 1e6 * wall / step : 0.0, once == ns ? "yes" : "no");
     }
     for (int k = 0; k < ns; k++) {
         if (pl)
