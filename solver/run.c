@@ -635,8 +635,11 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         spec_print_errors(&s, "mpsfem-solver");
         goto done;
     }
-    if (!o->resume && mkdir(o->rundir, 0777) && errno != EEXIST) {
-        st = MF_ERR(e, MF_EIO, "cannot create run directory %s: %s", o->rundir, strerror(errno));
+    if (m.nstruct > 0 && m.nfluid > 0) {
+        st = MF_ERR(e, MF_EINPUT,
+                    "%s has elastic structures and fluid: fluid-structure coupling is not implemented yet "
+                    "(run the rigid case, or a structure-only scene)",
+                    model);
         goto done;
     }
     resolved = spec_resolved_text(&s);
@@ -648,16 +651,16 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         st = MF_ERR(e, MF_EINPUT, "the --set overrides change the spec of the run in %s: refused on --resume", o->rundir);
         goto done;
     }
+    /* Every refusal (model, case, overrides, scene support, resume identity) is above: from
+     * here on the run folder is written (spec.txt; a fresh run clears the checkpoints and
+     * snapshots of an earlier one), so a refused run leaves a finished folder resumable. */
+    if (!o->resume && mkdir(o->rundir, 0777) && errno != EEXIST) {
+        st = MF_ERR(e, MF_EIO, "cannot create run directory %s: %s", o->rundir, strerror(errno));
+        goto done;
+    }
     st = write_text(o->rundir, "spec.txt", resolved, e);
     if (st)
         goto done;
-    if (m.nstruct > 0 && m.nfluid > 0) {
-        st = MF_ERR(e, MF_EINPUT,
-                    "%s has elastic structures and fluid: fluid-structure coupling is not implemented yet "
-                    "(run the rigid case, or a structure-only scene)",
-                    model);
-        goto done;
-    }
     if (o->resume) {
         x.id = d.id;
         x.from = &d;

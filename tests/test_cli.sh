@@ -84,3 +84,23 @@ $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/again" --quiet --set time.end=0.02 --set
 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/again" --quiet --set time.end=0.01 --set time.snapshot_interval=0.005 2>"$TMP/err"
 n=$(ls "$TMP/again/snap" | wc -l)
 [ "$n" -eq 3 ] && ok "a fresh run deletes an earlier run's snapshots" || ko "a fresh run deletes an earlier run's snapshots" "$n files: $(ls "$TMP/again/snap")"
+
+# a refused run leaves the run folder it points at untouched: a finished run with checkpoints,
+# then a scene the solver refuses (fluid and elastic structures) with -o at it: exit 2 with
+# the reason, spec.txt, checkpoints, snapshots, probes and summary unchanged, and the folder
+# still resumes
+$BIN/mpsfem-pre cases/tank2d_e20.spec -o "$TMP/e20.h5" -q
+$BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/done" --quiet --set time.end=0.02 --set time.checkpoint_steps=50 \
+    --set time.snapshot_interval=0.005 2>"$TMP/err"
+(cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.before"
+$BIN/mpsfem-solver "$TMP/e20.h5" -o "$TMP/done" --quiet 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "^mpsfem-solver: error: .*e20.h5 has elastic structures and fluid" "$TMP/err" \
+    && ok "a refused scene exits 2 naming the reason" || ko "a refused scene exits 2 naming the reason" "rc $rc: $(cat "$TMP/err")"
+(cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.after"
+nck=$(ls "$TMP/done/ckpt" | wc -l)
+[ "$nck" -ge 1 ] && cmp -s "$TMP/done.before" "$TMP/done.after" \
+    && ok "a refused run leaves the folder it points at untouched ($nck checkpoints)" \
+    || ko "a refused run leaves the folder it points at untouched" "$nck checkpoints; $(diff "$TMP/done.before" "$TMP/done.after" | head -4)"
+$BIN/mpsfem-solver --resume "$TMP/done" --quiet --set time.end=0.025 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && grep -q "^t_end_s = 0.025$" "$TMP/done/summary.txt" \
+    && ok "the folder of a refused run still resumes" || ko "the folder of a refused run still resumes" "rc $rc: $(cat "$TMP/err")"
