@@ -268,6 +268,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->ckpt_steps = (int)real(s, tm, "checkpoint_steps");
     c->ckpt_seconds = real(s, tm, "checkpoint_seconds");
     c->ckpt_keep = (int)real(s, tm, "checkpoint_keep");
+    c->dt_min_clamps = (int)real(s, tm, "dt_min_clamps");
     if (c->adaptive && c->dt_min > c->dt_max)
         spec_error(s, spec_keyline(s, tm, "dt_min"), "[time] dt_min: %g s exceeds dt_max %g s", c->dt_min, c->dt_max);
 
@@ -284,12 +285,25 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->shift = real(s, mp, "shifting");
     c->wall_limit = (int)real(s, mp, "wall_limit");
     c->hydro_split = real(s, mp, "hydrostatic_split");
+    c->split_col = real(s, mp, "split_column");
+    c->split_q_off = real(s, mp, "split_q_off");
+    c->split_q_full = real(s, mp, "split_q_full");
+    if (!(c->split_q_full > c->split_q_off))
+        spec_error(s, spec_keyline(s, mp, "split_q_full"), "[mps] split_q_full: %g must exceed split_q_off %g",
+                   c->split_q_full, c->split_q_off);
+    c->shift_cap = real(s, mp, "shifting_cap");
+    c->skin = real(s, mp, "neighbour_skin");
     if (c->hydro_split > 0 && !(c->shift > 0))
         spec_error(s, spec_keyline(s, mp, "hydrostatic_split"),
                    "[mps] hydrostatic_split: %g needs mps.shifting > 0 (the packing it leaves is unstable without "
                    "shifting, issue 3), got shifting = %g", c->hydro_split, c->shift);
     c->ppe_tol = real(s, mp, "ppe_tol");
     c->ppe_maxit = (int)real(s, mp, "ppe_maxit");
+    c->ppe_fail = real(s, mp, "ppe_fail_residual");
+    if (c->ppe_fail < c->ppe_tol)
+        spec_error(s, spec_keyline(s, mp, "ppe_fail_residual"),
+                   "[mps] ppe_fail_residual: %g is below ppe_tol %g (a solve that reached the tolerance would "
+                   "stop the run)", c->ppe_fail, c->ppe_tol);
     c->precond = (int)real(s, mp, "preconditioner");
     int nlayers = c->wall_layers + c->dummy_layers;
     double reach = (c->re_n > c->re_lap ? c->re_n : c->re_lap);

@@ -63,9 +63,13 @@ typedef struct mf_case {
     case_probe *probe;
     double t_end, dt, cfl, dt_min, dt_max, out_dt, snap_dt, ckpt_seconds;
     int adaptive, ckpt_steps, ckpt_keep;
+    int dt_min_clamps;              /* adaptive steps allowed at dt_min below the CFL step */
     double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, shift, ppe_tol;
     int grad, ppe_maxit, precond, clamp_neg, wall_limit;
     double hydro_split;
+    double split_col, split_q_off, split_q_full; /* l0, -, - */
+    double shift_cap, skin;         /* l0 */
+    double ppe_fail;                /* relative residual above which a PPE solve stops the run */
 } mf_case;
 
 /* Build and validate the typed case; problems are added to s->errs (all at once).

@@ -112,7 +112,12 @@ static const spec_keydef KEYS[] = {
  {"time", "adaptive", SPEC_BOOL, "-", 0, 1, "no", NULL, SPEC_RUNTIME,
   "CFL-adaptive time step within [dt_min, dt_max]"},
  {"time", "cfl", SPEC_REAL, "-", 1e-3, 1, "0.2", NULL, SPEC_RUNTIME, "Courant number on the largest velocity (adaptive)"},
- {"time", "dt_min", SPEC_REAL, "s", 1e-9, 1, "1e-6", NULL, SPEC_RUNTIME, "smallest adaptive step"},
+ {"time", "dt_min", SPEC_REAL, "s", 1e-9, 1, "1e-6", NULL, SPEC_RUNTIME,
+  "smallest adaptive step; a CFL step below it is taken at dt_min only as time.dt_min_clamps allows"},
+ {"time", "dt_min_clamps", SPEC_INT, "-", 0, 1e9, "0", NULL, SPEC_RUNTIME,
+  "adaptive steps that may be taken at dt_min although the CFL step is smaller (clamped: the step outruns the "
+  "CFL limit); each is counted (summary: dt_clamped) and warned, one more stops the run (exit 1).  0: the first "
+  "clamped step stops it (the dam break, full run, steps down to 65 dt_min; the deep tank stays at dt_max)"},
  {"time", "dt_max", SPEC_REAL, "s", 1e-9, 1, "1e-3", NULL, SPEC_RUNTIME, "largest adaptive step"},
  {"time", "output_interval", SPEC_REAL, "s", 0, 1e6, "0.001", NULL, SPEC_RUNTIME, "probe sampling interval"},
  {"time", "snapshot_interval", SPEC_REAL, "s", 0, 1e6, "0.05", NULL, SPEC_RUNTIME,
@@ -135,7 +140,15 @@ static const spec_keydef KEYS[] = {
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "use max(P, 0) in the pressure gradient (negative pressures from the PPE pull particles into clumps)"},
  {"mps", "hydrostatic_split", SPEC_REAL, "l0", 0, 1000, "0", NULL, 0,
-  "hydrostatic split: R = rho g (eta - this many l0 - y) below the local top eta of the fluid (2 l0 columns, smoothed; off in columns whose pressure is far below R) is applied exactly before the PPE, which solves for P - R; the sum form's zeroth-order term then acts on P - R only, not on the absolute pressure that stiffens the packing (free waves 12 % fast without it, about 3 % with it at 2, issue 3).  Needs mps.shifting > 0: the weakly repelling packing it leaves is unstable alone.  For waves and sloshing; a collapsing column (dam break) fragments.  0: off (the paper's scheme)"},
+  "hydrostatic split: R = rho g (eta - this many l0 - y) below the local top eta of the fluid (columns mps.split_column wide, smoothed; off in columns whose pressure is far below R) is applied exactly before the PPE, which solves for P - R; the sum form's zeroth-order term then acts on P - R only, not on the absolute pressure that stiffens the packing (free waves 12 % fast without it, about 3 % with it at 2, issue 3).  Needs mps.shifting > 0: the weakly repelling packing it leaves is unstable alone.  For waves and sloshing; a collapsing column (dam break) fragments.  0: off (the paper's scheme)"},
+ {"mps", "split_column", SPEC_REAL, "l0", 1, 100, "2", NULL, 0,
+  "hydrostatic split: width of its columns (the surface eta is found per column, then smoothed over three)"},
+ {"mps", "split_q_off", SPEC_REAL, "-", 0, 10, "0.2", NULL, 0,
+  "hydrostatic split: a column whose fluid pressure is at most this fraction of R (least-squares ratio q of "
+  "max(P, 0) to R; about 1.2 at rest) gets no R: a column in free fall or starting from rest, where R's exact "
+  "gradient alone would hold the fluid up"},
+ {"mps", "split_q_full", SPEC_REAL, "-", 0, 10, "0.5", NULL, 0,
+  "hydrostatic split: from this ratio q up a column gets the whole R, linearly from split_q_off (must exceed it)"},
  {"mps", "collision_distance", SPEC_REAL, "l0", 0, 1, "0.5", NULL, 0,
   "particle pairs closer than this are separated by an inelastic collision; 0: off"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},
@@ -143,8 +156,18 @@ static const spec_keydef KEYS[] = {
   "the tank walls' inner surfaces are a hard limit: a fluid particle that crosses one is put back on it and loses its velocity into the wall (counted: wall_corrections)"},
  {"mps", "shifting", SPEC_REAL, "-", 0, 1, "0", NULL, 0,
   "particle shifting coefficient A: dr = -A l0^2 <grad C> per step, tangential only near the free surface; 0: off"},
+ {"mps", "shifting_cap", SPEC_REAL, "l0", 1e-6, 1, "0.05", NULL, 0,
+  "largest length of a particle's shift in one step (a longer shift is scaled down to it)"},
+ {"mps", "neighbour_skin", SPEC_REAL, "l0", 0.01, 2, "0.3", NULL, 0,
+  "Verlet skin: the neighbour lists hold the pairs within the kernel radius plus this, and are rebuilt (particles "
+  "re-sorted by cell) once a particle has moved half of it; larger: fewer rebuilds, longer lists"},
  {"mps", "ppe_tol", SPEC_REAL, "-", 1e-14, 1e-1, "1e-8", NULL, SPEC_RUNTIME, "PPE relative residual tolerance"},
  {"mps", "ppe_maxit", SPEC_INT, "-", 1, 1e7, "2000", NULL, SPEC_RUNTIME, "PPE iteration cap"},
+ {"mps", "ppe_fail_residual", SPEC_REAL, "-", 1e-14, 1, "1e-4", NULL, SPEC_RUNTIME,
+  "a PPE solve that ends above this relative residual (iteration cap or breakdown) stops the run (exit 1); one that "
+  "ends between ppe_tol and this is counted (summary: ppe_not_converged, ppe_relres_max) and warned.  1e-4: the "
+  "loosest tolerance at which the make test fluid checks were measured to stay within their spread (\"The PPE "
+  "tolerance\" above); no solve of the shipped cases ends above ppe_tol"},
  {"mps", "preconditioner", SPEC_ENUM, "-", 0, 0, "jacobi", "none|jacobi", SPEC_RUNTIME, "PPE preconditioner"},
 };
 /* clang-format on */

@@ -123,8 +123,9 @@ static uint64_t rec_hash(const rec *r)
     h = mix(h, &r->id->spec_hash, sizeof r->id->spec_hash);
     int ints[] = {r->dim, r->np, r->nescaped, r->nprobe, r->nsamples, s->snap, s->ppe_max, s->warnings, s->ppe_warn,
                   s->last.ppe_iter, s->last.nunknown, s->last.nsurface, s->last.rebuilt, s->last.escaped_now, s->last.wall_fixed};
-    long long ll[] = {s->step, s->steps, s->rebuilds, s->ppe_sum, s->wall_fixed};
-    double d[] = {s->t, s->next_out, s->next_snap, s->dt_min, s->dt_max, s->last.ppe_relres, s->last.vmax, s->last.amax};
+    long long ll[] = {s->step, s->steps, s->rebuilds, s->ppe_sum, s->wall_fixed, s->dt_clamped};
+    double d[] = {s->t, s->next_out, s->next_snap, s->dt_min, s->dt_max, s->last.ppe_relres, s->last.vmax, s->last.amax,
+                  s->ppe_relres_max};
     h = mix(h, ints, sizeof ints);
     h = mix(h, ll, sizeof ll);
     h = mix(h, d, sizeof d);
@@ -370,11 +371,13 @@ static const field FIELDS[] = {
     F('l', "rebuilds", rebuilds),
     F('l', "ppe_sum", ppe_sum),
     F('l', "wall_fixed", wall_fixed),
+    F('l', "dt_clamped", dt_clamped),
     F('d', "dt_min", dt_min),
     F('d', "dt_max", dt_max),
     F('i', "ppe_max", ppe_max),
     F('i', "warnings", warnings),
     F('i', "ppe_warn", ppe_warn),
+    F('d', "ppe_relres_max", ppe_relres_max),
     F('i', "last_ppe_iter", last.ppe_iter),
     F('d', "last_ppe_relres", last.ppe_relres),
     F('i', "last_nunknown", last.nunknown),

@@ -14,7 +14,8 @@
  * older ones deleted only after a successful write.  A checkpoint found unusable on resume is
  * renamed to ckpt_NNNNNNNNN.h5.corrupt (kept for inspection, never counted or pruned).
  *
- * HDF5 schema "mpsfem-checkpoint", version CKPT_SCHEMA_VERSION (2; 2 added wall_fixed and last_wall_fixed):
+ * HDF5 schema "mpsfem-checkpoint", version CKPT_SCHEMA_VERSION (3; 2 added wall_fixed and last_wall_fixed,
+ *                     3 dt_clamped and ppe_relres_max):
  *   /                 attributes: schema, schema_version, mpsfem_version, case (name),
  *                     model (absolute path of the model file), model_hash (hex, mf_model.hash),
  *                     spec_hash (hex, ckpt_spec_hash of the run's resolved spec),
@@ -22,8 +23,9 @@
  *                     attributes above, checked on read), dim, np, nprobe, nsamples
  *   /spec             the run's resolved spec text (string)
  *   /state            attributes (the run loop, run.c): t, next_out, next_snap (s);
- *                     step, snap (next snapshot index), steps, rebuilds, ppe_sum, wall_fixed (long long);
- *                     dt_min, dt_max (s); ppe_max, warnings, ppe_warn, nescaped (int);
+ *                     step, snap (next snapshot index), steps, rebuilds, ppe_sum, wall_fixed,
+ *                     dt_clamped (long long); dt_min, dt_max (s), ppe_relres_max;
+ *                     ppe_max, warnings, ppe_warn, nescaped (int);
  *                     last_ppe_iter, last_nunknown, last_nsurface, last_rebuilt,
  *                     last_escaped_now, last_wall_fixed (int), last_ppe_relres, last_vmax (m/s),
  *                     last_amax (m/s^2): the previous step's mps_step_stats (drives adaptive dt)
@@ -45,7 +47,7 @@
 #include "runio.h"
 
 #define CKPT_SCHEMA "mpsfem-checkpoint"
-#define CKPT_SCHEMA_VERSION 2
+#define CKPT_SCHEMA_VERSION 3
 #define CKPT_PATH_MAX 4096
 
 /* What identifies the run a checkpoint belongs to. */
@@ -66,6 +68,8 @@ typedef struct ckpt_state {
     double dt_min, dt_max;          /* s */
     int ppe_max, warnings, ppe_warn;
     long long wall_fixed;           /* wall-limit corrections so far */
+    long long dt_clamped;           /* adaptive steps clamped up to dt_min so far */
+    double ppe_relres_max;          /* the worst relative residual of a PPE solve so far */
 } ckpt_state;
 
 /* A checkpoint read back and verified; owns its arrays. */

@@ -72,14 +72,19 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->coll_dist = c->coll_dist * m->l0;
     p->coll_e = c->coll_e;
     p->shift = c->shift;
+    p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
     p->clamp_neg = c->clamp_neg;
     p->wall_limit = c->wall_limit;
     p->hydro_split = c->hydro_split;
+    p->split_col = c->split_col * m->l0;
+    p->split_q_off = c->split_q_off;
+    p->split_q_full = c->split_q_full;
     p->ppe_tol = c->ppe_tol;
     p->ppe_maxit = c->ppe_maxit;
+    p->ppe_fail = c->ppe_fail;
     p->precond = c->precond;
-    p->skin = 0.3 * m->l0;
+    p->skin = c->skin * m->l0;
     double L = (c->wall_layers + c->dummy_layers) * m->l0;
     for (int a = 0; a < 3; a++) {
         p->in_lo[a] = a == 2 ? m->origin[2] : 0;
@@ -425,13 +430,12 @@ static void density_and_surface(mps_sys *s)
 /* The free-surface correction of the shift (as in Lind et al. 2012): a particle on the
  * surface or with a surface neighbour keeps only the part of dr tangent to the surface
  * (normal F_i/|F_i|), since its number-density gradient there reflects the missing air,
- * not disorder.  Then the shift is capped at MPS_SHIFT_MAX l0 per step. */
-#define MPS_SHIFT_MAX 0.05
+ * not disorder.  Then the shift is capped at mps.shifting_cap l0 per step. */
 static void shift_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
     const int *st = s->sstart, *nb = s->sidx, dim = p->dim;
-    double cap = MPS_SHIFT_MAX * p->l0, re2 = p->re_n * p->re_n;
+    double cap = p->shift_cap, re2 = p->re_n * p->re_n;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
@@ -533,10 +537,11 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 
 /* ---- the hydrostatic split ---------------------------------------------------------- */
 
-#define SPLIT_COL 2.0    /* column width, l0 */
-#define SPLIT_CELLS 5e7  /* larger occupancy grids (a very tall or wide scene): no split */
-#define SPLIT_Q_OFF 0.2  /* column pressure ratios q (see split_field) where the split is off, */
-#define SPLIT_Q_FULL 0.5 /* and where it is fully on */
+/* The occupancy grid holds one byte per l0 cell of each column.  The paper's 3-D tank at
+ * l0 = 7 mm, fluid from floor to roof, needs 65.5 x 9.5 x 73.6 = 4.6e4 cells; beyond 5e7
+ * (50 MB, a thousand times that) the fluid has spread far beyond any tank the split is for
+ * (particles thrown out): the step fails rather than allocate the grid. */
+#define SPLIT_CELLS 5e7
 
 /* The depth profile of the split's R = rho g ramp(h - y): u for u > b, 0 for u < -b, and
  * (u + b)^2 / (4 b) in between (continuous slope, so the exact gradient has no step that
@@ -573,7 +578,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
             }
     if (!(lo[0] <= hi[0]))
         return MF_OK; /* no fluid: no split */
-    double b = SPLIT_COL * p->l0, cy = p->l0;
+    double b = p->split_col, cy = p->l0;
     double fx = (hi[0] - lo[0]) / b + 1, fz = dim == 3 ? (hi[2] - lo[2]) / b + 1 : 1, fy = (hi[1] - lo[1]) / cy + 1;
     if (fx * fz * fy > SPLIT_CELLS)
         return MF_ERR(e, MF_ENUM,
@@ -659,7 +664,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
         }
     /* the amplitude a_c of each column's profile R0_c(y): from q, the least-squares ratio of
      * max(P, 0) to R0_c over the column's fluid (about 1.2 at rest: R0 starts M l0 down),
-     * a_c = 1 for q >= SPLIT_Q_FULL, 0 for q <= SPLIT_Q_OFF, linear between.  Where the
+     * a_c = 1 for q >= mps.split_q_full, 0 for q <= mps.split_q_off, linear between.  Where the
      * pressure is far below hydrostatic (the first steps from rest, a column in free fall)
      * P - R would be clamped to 0 and R's exact gradient alone would hold the fluid up: there
      * the split steps aside and the paper's gradient acts. */
@@ -677,7 +682,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
         }
 #undef SPLIT_COLUMN
     for (size_t c = 0; c < nc; c++)
-        sp->amp[c] = srr[c] > 0 ? fmin(1, fmax(0, (spr[c] / srr[c] - SPLIT_Q_OFF) / (SPLIT_Q_FULL - SPLIT_Q_OFF))) : 0;
+        sp->amp[c] = srr[c] > 0 ? fmin(1, fmax(0, (spr[c] / srr[c] - p->split_q_off) / (p->split_q_full - p->split_q_off))) : 0;
     sp->on = 1;
     return MF_OK;
 }
@@ -986,9 +991,14 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
     MF_CHECK(e, assemble(s, dt, e));
     stt->nunknown = s->ppe.n;
     stt->ppe_iter = ppe_pcg(&s->ppe, s->rhs, s->sol, p->ppe_tol, p->ppe_maxit, p->precond, &stt->ppe_relres);
-    if (!(stt->ppe_relres < 1e-2) && s->ppe.n > 0)
-        return MF_ERR(e, MF_ENUM, "pressure solve diverged: relative residual %.3g after %d iterations (%d unknowns)",
-                      stt->ppe_relres, stt->ppe_iter, s->ppe.n);
+    if (s->ppe.n > 0 && !(stt->ppe_relres <= p->ppe_fail))
+        return MF_ERR(e, MF_ENUM,
+                      "pressure solve stopped short: relative residual %.3g after %d iterations (mps.ppe_maxit = %d), "
+                      "above mps.ppe_fail_residual = %g (%d unknowns)",
+                      stt->ppe_relres, stt->ppe_iter, p->ppe_maxit, p->ppe_fail, s->ppe.n);
+    /* ppe_pcg stops on |r| <= tol |b|; the quotient |r| / |b| it reports can exceed tol by
+     * rounding, so a solve counts as short only beyond that */
+    stt->ppe_short = s->ppe.n > 0 && stt->ppe_relres > p->ppe_tol * (1 + 1e-12);
     int nsurf = 0;
     for (int i = 0; i < s->np; i++) {
         s->p[i] = s->row[i] >= 0 ? s->sol[s->row[i]] : 0.0;

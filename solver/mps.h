@@ -30,13 +30,16 @@ typedef struct mps_params {
     double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
     double coll_dist, coll_e;     /* m, - */
     double shift;                 /* particle shifting coefficient A (0: off) */
+    double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */
     int clamp_neg;                /* gradient of max(P, 0) */
     int wall_limit;               /* walls' inner surfaces are a hard limit for fluid */
     double hydro_split;           /* > 0: R, hydrostatic below this many l0 under the local top
                                    * of the fluid, applied exactly; the PPE and the gradient
                                    * model see P - R (mps_split) */
-    double ppe_tol;
+    double split_col;             /* the split's column width, m */
+    double split_q_off, split_q_full; /* column pressure ratios: split off / fully on */
+    double ppe_tol, ppe_fail;     /* relative residuals: tolerance; above ppe_fail the step fails */
     int ppe_maxit, precond;
     double skin;                  /* Verlet skin, m */
     double box_lo[3], box_hi[3];  /* tank frame: outside the wall shell a fluid particle has escaped */
@@ -47,7 +50,8 @@ typedef struct mps_params {
 
 typedef struct mps_step_stats {
     int ppe_iter;                 /* PCG iterations */
-    double ppe_relres;
+    double ppe_relres;            /* |r| / |b| at the end of the solve (0: no unknowns) */
+    int ppe_short;                /* the solve ended above ppe_tol (counted by the run) */
     int nunknown, nsurface;
     int rebuilt;                  /* neighbour lists rebuilt this step */
     int escaped_now;              /* particles that escaped this step */
@@ -118,7 +122,9 @@ mf_status mps_relist(mps_sys *s, mf_err *e);
 /* Advance from t to t + dt: viscosity and gravity, move; with the hydrostatic split its
  * exact -grad R / rho (mps_split); number density, free surface, shifting, the PPE (for
  * P - R with the split); the pressure correction; the guards.  Numerical failures and a
- * split that cannot be built return an error naming the cause. */
+ * split that cannot be built return an error naming the cause; so does a PPE solve that
+ * ends above mps.ppe_fail_residual (MF_ENUM, before its pressures are used).  One that ends
+ * between ppe_tol and that bound sets st->ppe_short: the run counts and warns. */
 mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *st, mf_err *e);
 
 /* The pressure acceleration -<grad P>_i / rho of every fluid particle (eq. 4, or the min

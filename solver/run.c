@@ -28,10 +28,16 @@ typedef struct run_stats {
     long steps, rebuilds;
     double dt_min, dt_max;
     long ppe_sum;
-    int ppe_max, warnings, ppe_warn;
+    int ppe_max, warnings, ppe_warn; /* ppe_warn: solves that ended above mps.ppe_tol */
+    double ppe_relres_max;       /* the worst relative residual a solve ended at */
     long wall_fixed;             /* wall-limit corrections */
-    double wall0, last_warn;
+    long dt_clamped;             /* adaptive steps taken at time.dt_min below the CFL step */
+    double wall0, last_warn, last_warn_ppe, last_warn_dt; /* wall clock of the last warning of each kind */
 } run_stats;
+
+/* Repeated warnings of one kind: the first, then at most one line per WARN_EVERY seconds of
+ * wall time (each line gives the count so far; the summary has them all). */
+#define WARN_EVERY 5.0
 
 /* What run_fluid needs beyond the model and the case. */
 typedef struct run_ctx {
@@ -95,21 +101,31 @@ static mf_status write_summary(const char *rundir, const char *status, const run
              "status = %s\nsteps = %ld\nt_end_s = %.9g\nwall_s = %.3f\ndt_min_s = %.6g\ndt_max_s = %.6g\n"
              "ppe_iter_mean = %.2f\nppe_iter_max = %d\nparticles = %d\nfluid_particles = %d\n"
              "particle_steps_per_s = %.6g\nfluid_particle_steps_per_s = %.6g\nescaped = %d\nwarnings = %d\n"
-             "ppe_not_converged = %d\nneighbour_rebuilds = %ld\nwall_corrections = %ld\nthreads = %d\n",
+             "ppe_not_converged = %d\nppe_relres_max = %.6g\ndt_clamped = %ld\nneighbour_rebuilds = %ld\n"
+             "wall_corrections = %ld\nthreads = %d\n",
              status, rs->steps, t, wall, rs->steps ? rs->dt_min : 0, rs->dt_max, rs->steps ? (double)rs->ppe_sum / rs->steps : 0,
              rs->ppe_max, np, nfluid, wall > 0 ? np * (double)rs->steps / wall : 0,
-             wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->rebuilds,
+             wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->ppe_relres_max,
+             rs->dt_clamped, rs->rebuilds,
              rs->wall_fixed, omp_get_max_threads());
     return write_text(rundir, "summary.txt", buf, e);
 }
 
+/* The explicit viscous term's step limit dt <= RUN_VISC_NUMBER l0^2 / nu (the diffusion
+ * number of forward Euler; 1/4 is the 2-D bound of the 5-point Laplacian, 1/6 the 3-D one,
+ * 0.2 as the code has always used). */
+#define RUN_VISC_NUMBER 0.2
+
 /* Next time step: fixed, or CFL-adaptive on the largest speed and pressure acceleration.
  * The steps before t_end are evened out (two halves when less than two steps remain), so
  * the last one is never a sliver: the PPE's density term scales as 1/dt^2, and a step of
- * 1e-12 s would give the end state an arbitrary pressure kick. */
-static double next_dt(const mf_case *c, const mps_step_stats *last, double t)
+ * 1e-12 s would give the end state an arbitrary pressure kick.  *cfl gets the adaptive
+ * limit before it is raised to time.dt_min (INFINITY for a fixed step): below dt_min the
+ * step is clamped, a safety net the caller counts and refuses (time.dt_min_clamps). */
+static double next_dt(const mf_case *c, const mps_step_stats *last, double t, double *cfl)
 {
     double dt = c->dt;
+    *cfl = INFINITY;
     if (c->adaptive) {
         dt = c->dt_max;
         if (last->vmax > 0)
@@ -117,7 +133,8 @@ static double next_dt(const mf_case *c, const mps_step_stats *last, double t)
         double a = last->amax + c->g;
         dt = fmin(dt, c->cfl * sqrt(c->l0 / a));
         if (c->nu > 0)
-            dt = fmin(dt, 0.2 * c->l0 * c->l0 / c->nu);
+            dt = fmin(dt, RUN_VISC_NUMBER * c->l0 * c->l0 / c->nu);
+        *cfl = dt;
         dt = fmax(dt, c->dt_min);
     }
     double rem = c->t_end - t;
@@ -142,7 +159,7 @@ static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, con
     ckpt_state k = {.t = t, .next_out = next_out, .next_snap = next_snap, .step = step, .snap = snap, .last = *last,
                     .steps = rs->steps, .rebuilds = rs->rebuilds, .ppe_sum = rs->ppe_sum, .dt_min = rs->dt_min,
                     .dt_max = rs->dt_max, .ppe_max = rs->ppe_max, .warnings = rs->warnings, .ppe_warn = rs->ppe_warn,
-                    .wall_fixed = rs->wall_fixed};
+                    .wall_fixed = rs->wall_fixed, .dt_clamped = rs->dt_clamped, .ppe_relres_max = rs->ppe_relres_max};
     char path[CKPT_PATH_MAX + 64];
     MF_CHECK(e, ckpt_write(o->rundir, c->ckpt_keep, &x->id, &k, s, pr, x->spec_text, path, sizeof path, e));
     snprintf(x->rep->ckpt, sizeof x->rep->ckpt, "%s", path);
@@ -170,7 +187,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         pr.type[k] = c->probe[k].type;
         memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
     }
-    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9};
+    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9, .last_warn_ppe = -1e9, .last_warn_dt = -1e9};
     mps_step_stats last = {0};
     double t = 0, last_print = now(), tstart_wall = now();
     long step = 0;
@@ -187,6 +204,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.dt_min = k->dt_min, rs.dt_max = k->dt_max;
         rs.ppe_max = k->ppe_max, rs.warnings = k->warnings, rs.ppe_warn = k->ppe_warn;
         rs.wall_fixed = (long)k->wall_fixed;
+        rs.dt_clamped = (long)k->dt_clamped, rs.ppe_relres_max = k->ppe_relres_max;
         last_ckpt_step = step;
         if (!st) /* the history of the checkpoint replaces whatever was written after it */
             st = runio_write_probes(o->rundir, &pr, e);
@@ -227,7 +245,23 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                         x->rep->ckpt);
             break;
         }
-        double dt = next_dt(c, &last, t);
+        double cfl, dt = next_dt(c, &last, t, &cfl);
+        if (cfl < c->dt_min) { /* clamped: counted, warned, refused beyond time.dt_min_clamps */
+            if (rs.dt_clamped >= c->dt_min_clamps) {
+                st = MF_ERR(e, MF_ENUM,
+                            "the CFL step %.3g s is below time.dt_min = %g s at step %ld (t = %.6g s): largest speed "
+                            "%.3g m/s, pressure acceleration %.3g m/s^2; %ld clamped step%s taken, time.dt_min_clamps = %d",
+                            cfl, c->dt_min, step + 1, t, last.vmax, last.amax, rs.dt_clamped, rs.dt_clamped == 1 ? "" : "s",
+                            c->dt_min_clamps);
+                break;
+            }
+            rs.dt_clamped++;
+            rs.warnings++;
+            if (!o->quiet && now() - rs.last_warn_dt > WARN_EVERY && (rs.last_warn_dt = now()) > 0)
+                fprintf(stderr, "mpsfem-solver: warning: the CFL step %.3g s is below time.dt_min = %g s at step %ld "
+                                "(t = %.6g s): taken at dt_min; %ld clamped step%s of %d allowed\n",
+                        cfl, c->dt_min, step + 1, t, rs.dt_clamped, rs.dt_clamped == 1 ? "" : "s", c->dt_min_clamps);
+        }
         st = mps_step(&s, &mo, t, dt, &last, e);
         if (st) {
             mf_err_frame(e, __FILE__, __LINE__, __func__);
@@ -247,13 +281,19 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.ppe_max = last.ppe_iter > rs.ppe_max ? last.ppe_iter : rs.ppe_max;
         rs.rebuilds += last.rebuilt;
         rs.wall_fixed += last.wall_fixed;
-        if (last.ppe_relres > c->ppe_tol * 1.0001 && s.ppe.n > 0) {
+        if (last.nunknown > 0)
+            rs.ppe_relres_max = fmax(rs.ppe_relres_max, last.ppe_relres);
+        if (last.ppe_short) { /* above mps.ppe_tol, within mps.ppe_fail_residual (mps_step fails beyond) */
             rs.ppe_warn++;
             rs.warnings++;
+            if (!o->quiet && now() - rs.last_warn_ppe > WARN_EVERY && (rs.last_warn_ppe = now()) > 0)
+                fprintf(stderr, "mpsfem-solver: warning: pressure solve ended at relative residual %.3g > mps.ppe_tol = "
+                                "%g after %d iterations at step %ld (t = %.6g s); %d such solve%s so far\n",
+                        last.ppe_relres, c->ppe_tol, last.ppe_iter, step, t, rs.ppe_warn, rs.ppe_warn == 1 ? "" : "s");
         }
         if (last.escaped_now) {
             rs.warnings++;
-            if (!o->quiet && now() - rs.last_warn > 5 && (rs.last_warn = now()) > 0) /* one line per 5 s */
+            if (!o->quiet && now() - rs.last_warn > WARN_EVERY && (rs.last_warn = now()) > 0)
                 fprintf(stderr, "mpsfem-solver: warning: %d particle%s left the tank at step %ld (t = %.6g s); %d in all\n",
                         last.escaped_now, last.escaped_now > 1 ? "s" : "", step, t, s.nescaped);
         }
@@ -283,9 +323,11 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         double wall = now() - rs.wall0;
         fprintf(stderr,
                 "mpsfem-solver: done: %ld steps to t = %.6g s in %.1f s; dt %.3g..%.3g s; PPE %.1f it mean, %d max; "
-                "%.3g particle-steps/s; %d escaped; %ld wall corrections; %d warnings\n",
+                "%.3g particle-steps/s; %d escaped; %ld wall corrections; %d PPE solves above tolerance; "
+                "%ld clamped steps; %d warnings\n",
                 rs.steps, t, wall, rs.steps ? rs.dt_min : 0, rs.dt_max, rs.steps ? (double)rs.ppe_sum / rs.steps : 0,
-                rs.ppe_max, wall > 0 ? s.np * (double)(rs.steps - step0) / wall : 0, s.nescaped, rs.wall_fixed, rs.warnings);
+                rs.ppe_max, wall > 0 ? s.np * (double)(rs.steps - step0) / wall : 0, s.nescaped, rs.wall_fixed, rs.ppe_warn,
+                rs.dt_clamped, rs.warnings);
     }
     free(val);
     runio_probes_release(&pr);

@@ -1,0 +1,74 @@
+# test_policy.sh - the solver's safety nets are counted, reported and refused, never silent:
+# a PPE solve that ends short of mps.ppe_tol (counted and warned up to mps.ppe_fail_residual,
+# exit 1 beyond it) and an adaptive step clamped up to time.dt_min (exit 1 unless
+# time.dt_min_clamps allows it, then counted and warned); the counters survive --resume.
+# About 20 s on one thread.
+. tests/lib.sh
+S="$BIN/mpsfem-solver"
+val() { awk -F' = ' -v k="$1" '$1 == k { print $2 }' "$2/summary.txt"; } # key rundir
+$BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
+$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db.h5" -q
+
+# -- PPE: 3 iterations end far above the tolerance; the default bound 1e-4 stops the first step
+$S "$TMP/h.h5" -o "$TMP/p1" --threads 1 --quiet --set time.end=0.02 --set mps.ppe_maxit=3 2>"$TMP/err"; rc=$?
+[ $rc -eq 1 ] && grep -Eq "^mpsfem-solver: error: pressure solve stopped short: relative residual [0-9.e+-]+ after 3 iterations \(mps.ppe_maxit = 3\), above mps.ppe_fail_residual = 0.0001 \([0-9]+ unknowns\) at step 1 \(t = 0.0001 s\)$" "$TMP/err" \
+    && ok "PPE short of ppe_fail_residual: exit 1 naming step, time, iterations, residual" \
+    || ko "PPE short of ppe_fail_residual: exit 1 naming step, time, iterations, residual" "rc $rc: $(cat "$TMP/err")"
+[ "$(val status "$TMP/p1")" = failed ] && [ "$(val steps "$TMP/p1")" = 0 ] \
+    && ok "PPE stop: the summary says failed, no step taken" || ko "PPE stop: the summary says failed" "$(cat "$TMP/p1/summary.txt")"
+
+# -- a lenient bound: every solve of 10 iterations is counted and warned, the run finishes
+$S "$TMP/h.h5" -o "$TMP/p2" --threads 1 --set time.end=0.02 --set mps.ppe_maxit=10 --set mps.ppe_fail_residual=1 \
+    2>"$TMP/err"; rc=$?
+steps=$(val steps "$TMP/p2") nc=$(val ppe_not_converged "$TMP/p2") rr=$(val ppe_relres_max "$TMP/p2")
+[ $rc -eq 0 ] && [ "$steps" = 200 ] && [ "$nc" = 200 ] && [ "$(val warnings "$TMP/p2")" = 200 ] \
+    && awk -v r="$rr" 'BEGIN { exit !(r > 1e-4 && r <= 1) }' \
+    && ok "PPE within a lenient bound: counted in the summary ($nc of $steps, worst $rr)" \
+    || ko "PPE within a lenient bound: counted in the summary" "rc $rc: $(cat "$TMP/p2/summary.txt") $(cat "$TMP/err")"
+grep -Eq "^mpsfem-solver: warning: pressure solve ended at relative residual [0-9.e+-]+ > mps.ppe_tol = 1e-08 after 10 iterations at step 1 \(t = 0.0001 s\); 1 such solve so far$" "$TMP/err" \
+    && [ "$(grep -c 'warning: pressure solve' "$TMP/err")" -lt 20 ] \
+    && ok "PPE within a lenient bound: a rate-limited warning names step, time, residual" \
+    || ko "PPE within a lenient bound: a rate-limited warning" "$(cat "$TMP/err")"
+# the default run: no solve short of the tolerance, and the worst residual within it
+$S "$TMP/h.h5" -o "$TMP/p3" --threads 1 --quiet --set time.end=0.02 2>"$TMP/err"
+awk -v r="$(val ppe_relres_max "$TMP/p3")" 'BEGIN { exit !(r > 0 && r <= 1e-8) }' && [ "$(val ppe_not_converged "$TMP/p3")" = 0 ] \
+    && ok "PPE at the shipped settings: 0 solves short, worst residual $(val ppe_relres_max "$TMP/p3")" \
+    || ko "PPE at the shipped settings" "$(cat "$TMP/p3/summary.txt")"
+
+# -- clamped steps: the dam break outruns dt_min = 3e-4 s near t = 0.075 s
+$S "$TMP/db.h5" -o "$TMP/c1" --threads 1 --quiet --set time.end=0.15 --set time.dt_min=3e-4 \
+    --set time.checkpoint_steps=20 2>"$TMP/err"; rc=$?
+[ $rc -eq 1 ] && grep -Eq "^mpsfem-solver: error: the CFL step [0-9.e+-]+ s is below time.dt_min = 0.0003 s at step [0-9]+ \(t = [0-9.]+ s\): .*0 clamped steps taken, time.dt_min_clamps = 0$" "$TMP/err" \
+    && grep -q "^mpsfem-solver: note: last good checkpoint .*/c1/ckpt/ckpt_0*[1-9][0-9]*.h5" "$TMP/err" \
+    && [ "$(val dt_clamped "$TMP/c1")" = 0 ] \
+    && ok "a clamped step stops the run: exit 1, the CFL step, dt_min, step and time, the last checkpoint" \
+    || ko "a clamped step stops the run" "rc $rc: $(cat "$TMP/err")"
+$S "$TMP/db.h5" -o "$TMP/c2" --threads 1 --set time.end=0.15 --set time.dt_min=3e-4 --set time.dt_min_clamps=100000 \
+    2>"$TMP/err"; rc=$?
+ncl=$(val dt_clamped "$TMP/c2")
+[ $rc -eq 0 ] && [ "${ncl:-0}" -gt 0 ] && [ "$(val warnings "$TMP/c2")" = "$ncl" ] \
+    && grep -Eq "^mpsfem-solver: warning: the CFL step [0-9.e+-]+ s is below time.dt_min = 0.0003 s at step [0-9]+ \(t = [0-9.]+ s\): taken at dt_min; 1 clamped step of 100000 allowed$" "$TMP/err" \
+    && ok "clamped steps allowed by time.dt_min_clamps: counted ($ncl), warned, the run finishes" \
+    || ko "clamped steps allowed by time.dt_min_clamps" "rc $rc: $(cat "$TMP/c2/summary.txt") $(cat "$TMP/err")"
+$S "$TMP/db.h5" -o "$TMP/c3" --threads 1 --quiet --set time.end=0.15 --set time.dt_min=3e-4 --set time.dt_min_clamps=5 \
+    2>"$TMP/err"; rc=$?
+[ $rc -eq 1 ] && [ "$(val dt_clamped "$TMP/c3")" = 5 ] && grep -q "5 clamped steps taken, time.dt_min_clamps = 5$" "$TMP/err" \
+    && ok "the clamped step after time.dt_min_clamps = 5 stops the run" || ko "time.dt_min_clamps = 5" "rc $rc: $(cat "$TMP/err")"
+
+# -- both counters go through the checkpoint: a run resumed from t = 0.1 ends with the summary
+# of the uninterrupted run (but for the wall-time lines)
+set -- --threads 1 --quiet --set time.dt_min=3e-4 --set time.dt_min_clamps=100000 --set mps.ppe_maxit=10 \
+    --set mps.ppe_fail_residual=1 --set time.checkpoint_steps=40
+$S "$TMP/db.h5" -o "$TMP/r1" "$@" --set time.end=0.15 2>"$TMP/err"; rc1=$?
+$S "$TMP/db.h5" -o "$TMP/r2" "$@" --set time.end=0.1 2>>"$TMP/err"; rc2=$?
+$S --resume "$TMP/r2" --threads 1 --quiet --set time.end=0.15 2>>"$TMP/err"; rc3=$?
+strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s) ' "$1/summary.txt"; }
+[ $rc1$rc2$rc3 = 000 ] && [ "$(val dt_clamped "$TMP/r1")" -gt 0 ] && [ "$(val ppe_not_converged "$TMP/r1")" -gt 0 ] \
+    && [ "$(strip "$TMP/r1")" = "$(strip "$TMP/r2")" ] \
+    && ok "dt_clamped ($(val dt_clamped "$TMP/r1")) and ppe_not_converged ($(val ppe_not_converged "$TMP/r1")) survive --resume" \
+    || ko "the counters survive --resume" "rc $rc1 $rc2 $rc3: $(strip "$TMP/r1" | diff - "$TMP/r2/summary.txt" | tr '\n' ' ') $(cat "$TMP/err")"
+
+# -- the bound cannot lie below the tolerance
+$S "$TMP/h.h5" -o "$TMP/p4" --quiet --set mps.ppe_tol=1e-3 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "ppe_fail_residual: 0.0001 is below ppe_tol 0.001" "$TMP/err" && [ ! -e "$TMP/p4" ] \
+    && ok "ppe_fail_residual below ppe_tol is refused (exit 2, nothing written)" || ko "ppe_fail_residual below ppe_tol" "rc $rc: $(cat "$TMP/err")"
