@@ -9,9 +9,10 @@ val() { awk -F' = ' -v k="$1" '$1 == k { print $2 }' "$2/summary.txt"; } # key r
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db.h5" -q
 
-# -- PPE: 3 iterations end far above the tolerance; the default bound 1e-4 stops the first step
-$S "$TMP/h.h5" -o "$TMP/p1" --threads 1 --quiet --set time.end=0.02 --set mps.ppe_maxit=3 2>"$TMP/err"; rc=$?
-[ $rc -eq 1 ] && grep -Eq "^mpsfem-solver: error: pressure solve stopped short: relative residual [0-9.e+-]+ after 3 iterations \(mps.ppe_maxit = 3\), above mps.ppe_fail_residual = 0.0001 \([0-9]+ unknowns\) at step 1 \(t = 0.0001 s\)$" "$TMP/err" \
+# -- PPE: 30 iterations end the first solve from rest at 5.6e-3, short of ppe_tol and of the
+# default bound 1e-4 (not of the 1e-2 the solver once accepted): the first step stops the run
+$S "$TMP/h.h5" -o "$TMP/p1" --threads 1 --quiet --set time.end=0.02 --set mps.ppe_maxit=30 2>"$TMP/err"; rc=$?
+[ $rc -eq 1 ] && grep -Eq "^mpsfem-solver: error: pressure solve stopped short: relative residual [0-9.e+-]+ after 30 iterations \(mps.ppe_maxit = 30\), above mps.ppe_fail_residual = 0.0001 \([0-9]+ unknowns\) at step 1 \(t = 0.0001 s\)$" "$TMP/err" \
     && ok "PPE short of ppe_fail_residual: exit 1 naming step, time, iterations, residual" \
     || ko "PPE short of ppe_fail_residual: exit 1 naming step, time, iterations, residual" "rc $rc: $(cat "$TMP/err")"
 [ "$(val status "$TMP/p1")" = failed ] && [ "$(val steps "$TMP/p1")" = 0 ] \
