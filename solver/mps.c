@@ -54,9 +54,19 @@ static double dist(const double *a, const double *b, int dim, double r[3])
     return sqrt(d2);
 }
 
+_Static_assert(3LL * MPS_NP_MAX <= INT_MAX, "x[3 i + q] for i < MPS_NP_MAX is an int index");
+
+mf_status mps_check_size(int np, mf_err *e)
+{
+    if (np < 0 || np > MPS_NP_MAX)
+        return MF_ERR(e, MF_EINPUT, "model of %d particles: more than the %d the solver can index", np, MPS_NP_MAX);
+    return MF_OK;
+}
+
 mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
 {
     memset(s, 0, sizeof *s);
+    MF_CHECK(e, mps_check_size(m->np, e));
     mps_params *p = &s->par;
     p->dim = m->dim;
     p->l0 = m->l0;
@@ -211,9 +221,10 @@ static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
 static mf_status short_list(mps_sys *s, mf_err *e)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, np = s->np, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, np = s->np, dim = p->dim;
     double cut = p->re_n + p->skin;
-    int *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
+    nbr_off *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
     if (!ss)
         return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
     s->sstart = ss;
@@ -221,27 +232,25 @@ static mf_status short_list(mps_sys *s, mf_err *e)
     for (int i = 0; i < np; i++) {
         int cnt = 0;
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++)
+        for (nbr_off k = st[i]; k < st[i + 1]; k++)
             cnt += dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut;
         ss[i + 1] = cnt;
     }
-    ss[0] = 0;
-    for (int i = 0; i < np; i++)
-        ss[i + 1] += ss[i];
-    if ((size_t)ss[np] + 1 > s->scap) {
-        size_t cap = (size_t)ss[np] * 5 / 4 + 64;
+    nbr_off npair = nbr_offsets(ss, np);
+    if ((size_t)npair + 1 > s->scap) {
+        size_t cap = (size_t)npair * 5 / 4 + 64;
         int *q = realloc(s->sidx, cap * sizeof *q);
         if (!q)
-            return MF_ERR(e, MF_ENOMEM, "out of memory for %d short neighbour pairs", ss[np]);
+            return MF_ERR(e, MF_ENOMEM, "out of memory for %lld short neighbour pairs", (long long)npair);
         s->sidx = q;
         s->scap = cap;
     }
     int *si = s->sidx;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
-        int kk = ss[i];
+        nbr_off kk = ss[i];
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++)
+        for (nbr_off k = st[i]; k < st[i + 1]; k++)
             if (dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut)
                 si[kk++] = nb[k];
     }
@@ -314,7 +323,8 @@ static double max_disp(const mps_sys *s)
 static void explicit_accel(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, dim = p->dim;
     double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -322,7 +332,7 @@ static void explicit_accel(mps_sys *s)
             continue;
         double a[3] = {0, 0, 0}, r[3];
         const double *vi = &s->v[3 * i];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
@@ -343,13 +353,14 @@ static void collisions(mps_sys *s, double dt)
     const mps_params *p = &s->par;
     if (p->coll_dist <= 0)
         return;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         double d[3] = {0, 0, 0}, r[3];
         if (s->type[i] == PT_FLUID)
-            for (int k = st[i]; k < st[i + 1]; k++) {
+            for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (!LIVE(s->type[j]))
                     continue;
@@ -386,7 +397,8 @@ static void collisions(mps_sys *s, double dt)
 static void density_and_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cs = -p->shift * p->l0 * p->l0 * dim / p->n0;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -397,7 +409,7 @@ static void density_and_surface(mps_sys *s)
         }
         double n = 0, F[3] = {0, 0, 0}, G[3] = {0, 0, 0}, r[3];
         int live = 0;
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (s->type[j] == PT_ESCAPED)
                 continue;
@@ -434,7 +446,8 @@ static void density_and_surface(mps_sys *s)
 static void shift_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim;
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim;
     double cap = p->shift_cap, re2 = p->re_n * p->re_n;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -442,7 +455,7 @@ static void shift_surface(mps_sys *s)
             continue;
         double *d = &s->ds[3 * i], r[3];
         int near = s->surf[i];
-        for (int k = st[i]; k < st[i + 1] && !near; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1] && !near; k++) {
             int j = nb[k];
             double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
             near = s->type[j] == PT_FLUID && s->surf[j] && rij * rij < re2;
@@ -464,12 +477,13 @@ static void shift_surface(mps_sys *s)
 static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, dim = p->dim;
     int np = s->np, n = 0;
     for (int i = 0; i < np; i++)
         s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n++ : -1;
     MF_CHECK(e, ppe_reserve(&s->ppe, n, 0, e));
-    int *rp = s->ppe.rowptr;
+    nbr_off *rp = s->ppe.rowptr;
     /* pass 1: entries per row (diagonal + unknown neighbours within re_lap).  Filling rows
      * sized by the Verlet list in one pass instead (tried) spreads the matrix over 1.7 times
      * the memory, and the 3-D tank's matvec ran three times slower: the packed matrix is what
@@ -481,7 +495,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             continue;
         int cnt = 1;
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (s->row[j] >= 0) {
                 double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
@@ -490,10 +504,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         }
         rp[s->row[i] + 1] = cnt;
     }
-    rp[0] = 0;
-    for (int r = 0; r < n; r++)
-        rp[r + 1] += rp[r];
-    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)rp[n], e));
+    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)nbr_offsets(rp, n), e));
     rp = s->ppe.rowptr;
     int *col = s->ppe.col;
     double *val = s->ppe.val;
@@ -504,10 +515,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         int ri = s->row[i];
         if (ri < 0)
             continue;
-        int k0 = rp[ri], kk = k0 + 1;
+        nbr_off k0 = rp[ri], kk = k0 + 1;
         double diag = 0, div = 0, r[3];
         const double *vi = &s->v[3 * i];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
@@ -764,7 +775,8 @@ static mf_status split_eval(mps_sys *s, const double *P, int *on, mf_err *e)
 static double accel_model(const mps_sys *s, const double *P, double *acc)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cg = dim / p->n0, amax = 0;
 #pragma omp parallel for schedule(static) reduction(max : amax)
     for (int i = 0; i < s->np; i++) {
@@ -772,13 +784,13 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
             continue;
         double g[3] = {0, 0, 0}, r[3], pi = clampv(p, P[i]), pmin = pi;
         if (p->grad == GRAD_MIN)
-            for (int k = st[i]; k < st[i + 1]; k++) {
+            for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (LIVE(s->type[j]) && clampv(p, P[j]) < pmin &&
                     mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
                     pmin = clampv(p, P[j]);
             }
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;

@@ -14,6 +14,8 @@
 #ifndef MF_MPS_H
 #define MF_MPS_H
 
+#include <limits.h>
+
 #include "case.h"
 #include "model.h"
 #include "motion.h"
@@ -88,7 +90,8 @@ typedef struct mps_sys {
     int *row, *perm;
     void *tmp;
     nbr_list nl;                  /* pairs within max(re_n, re_lap) + skin */
-    int *sstart, *sidx;           /* the same pairs within re_n + skin, same order (short operators) */
+    nbr_off *sstart;              /* [np + 1] offsets into sidx */
+    int *sidx;                    /* the same pairs within re_n + skin, same order (short operators) */
     size_t scap;
     ppe_sys ppe;
     int built;
@@ -105,6 +108,12 @@ static inline double mps_w(double r, double re)
  * initial square/cubic lattice of spacing l0. */
 void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, double *n0, double *n0_lap, double *lambda,
                            double *F0);
+
+/* Particles the solver can hold: [np][3] arrays are indexed 3 i + q in int. */
+#define MPS_NP_MAX (INT_MAX / 3)
+
+/* MF_EINPUT with a message if np particles exceed MPS_NP_MAX (checked by mps_init first). */
+mf_status mps_check_size(int np, mf_err *e);
 
 /* Set up from the model (all particles, in model order, then cell-sorted) and the case. */
 mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e);

@@ -107,7 +107,7 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
 
 mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e)
 {
-    int *start = realloc(l->start, ((size_t)np + 1) * sizeof *start);
+    nbr_off *start = realloc(l->start, ((size_t)np + 1) * sizeof *start);
     if (!start)
         return MF_ERR(e, MF_ENOMEM, "out of memory for neighbour lists");
     l->start = start;
@@ -133,18 +133,16 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         }
         start[i + 1] = cnt;
     }
-    start[0] = 0;
-    for (int i = 0; i < np; i++)
-        start[i + 1] += start[i];
-    if (grow((void **)&l->idx, &l->cap, (size_t)start[np] + 1, sizeof *l->idx))
-        return MF_ERR(e, MF_ENOMEM, "out of memory for %d neighbour pairs", start[np]);
+    nbr_off npair = nbr_offsets(start, np);
+    if (grow((void **)&l->idx, &l->cap, (size_t)npair + 1, sizeof *l->idx))
+        return MF_ERR(e, MF_ENOMEM, "out of memory for %lld neighbour pairs", (long long)npair);
     int *idx = l->idx;
     /* pass 2: fill, in the same order */
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         if (!need[i])
             continue;
-        int k = start[i];
+        nbr_off k = start[i];
         const double *xi = &x[3 * i];
         FOR_BLOCK(l, l->cell[i], cc, {
             for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
@@ -190,6 +188,14 @@ void nbr_release(nbr_list *l)
     free(l->cell_start);
     free(l->cell);
     memset(l, 0, sizeof *l);
+}
+
+nbr_off nbr_offsets(nbr_off *a, int n)
+{
+    a[0] = 0;
+    for (int i = 0; i < n; i++)
+        a[i + 1] += a[i];
+    return a[n];
 }
 
 int nbr_brute_count(int np, const double *x, int i, double cutoff)

@@ -9,11 +9,18 @@
 #ifndef MF_NBR_H
 #define MF_NBR_H
 
+#include <stdint.h>
+
 #include "err.h"
+
+/* Offsets into pair arrays (neighbour lists, matrix rows) are 64-bit: they hold sums over all
+ * particles, which pass INT_MAX near 6.4 million particles in 3-D at a 4.0 l0 Laplacian with
+ * the 0.3 l0 skin (about 333 pairs each).  Indices of particles and rows stay int. */
+typedef int64_t nbr_off;
 
 typedef struct nbr_list {
     int np;          /* particles (slots) covered */
-    int *start;      /* [np + 1]: neighbours of i are idx[start[i] .. start[i + 1]) */
+    nbr_off *start;  /* [np + 1]: neighbours of i are idx[start[i] .. start[i + 1]) */
     int *idx;
     size_t cap;      /* capacity of idx */
     /* cell grid of the last build */
@@ -36,6 +43,10 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
 void nbr_near(const nbr_list *l, int np, const unsigned char *src, unsigned char *out);
 
 void nbr_release(nbr_list *l);
+
+/* Offsets from counts: a[0] = 0, a[i + 1] = a[i] + (count of i, held in a[i + 1] on entry),
+ * i < n, in 64 bits; returns the total a[n]. */
+nbr_off nbr_offsets(nbr_off *a, int n);
 
 /* Brute-force reference (tests): count of j != i with |x_j - x_i| < cutoff. */
 int nbr_brute_count(int np, const double *x, int i, double cutoff);

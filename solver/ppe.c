@@ -7,10 +7,13 @@
 
 mf_status ppe_reserve(ppe_sys *s, int n, size_t nnz, mf_err *e)
 {
+    if (n < 0 || n > PPE_ROWS_MAX)
+        return MF_ERR(e, MF_EINPUT, "pressure system of %d rows: more than the %d the solver can index", n,
+                      PPE_ROWS_MAX);
     if (n + 1 > s->n_cap) {
-        int cap = (n + 1) * 5 / 4 + 16;
+        int cap = (int)(((size_t)n + 1) * 5 / 4 + 16);
         int nb = cap / PPE_BLOCK + 2;
-        int *rp = realloc(s->rowptr, (size_t)cap * sizeof *rp);
+        int64_t *rp = realloc(s->rowptr, (size_t)cap * sizeof *rp);
         if (rp)
             s->rowptr = rp;
         double *v[5] = {0};
@@ -45,12 +48,13 @@ mf_status ppe_reserve(ppe_sys *s, int n, size_t nnz, mf_err *e)
 
 void ppe_matvec(const ppe_sys *s, const double *x, double *y)
 {
-    const int *rp = s->rowptr, *col = s->col;
+    const int64_t *rp = s->rowptr;
+    const int *col = s->col;
     const double *val = s->val;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->n; i++) {
         double acc = 0;
-        for (int k = rp[i]; k < rp[i + 1]; k++)
+        for (int64_t k = rp[i]; k < rp[i + 1]; k++)
             acc += val[k] * x[col[k]];
         y[i] = acc;
     }
@@ -77,7 +81,7 @@ static double dot(const ppe_sys *s, const double *a, const double *b)
 
 static void precondition(const ppe_sys *s, int precond, const double *r, double *z)
 {
-    const int *rp = s->rowptr;
+    const int64_t *rp = s->rowptr;
     const double *val = s->val;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->n; i++)

@@ -7,22 +7,29 @@
 #ifndef MF_PPE_H
 #define MF_PPE_H
 
+#include <limits.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "err.h"
 
 #define PPE_BLOCK 2048
+/* Rows the system may have: row indices, the work vectors' capacity and the blocked dot
+ * products are int arithmetic, safe up to here (ppe_reserve refuses more). */
+#define PPE_ROWS_MAX (INT_MAX / 2)
 
 typedef struct ppe_sys {
     int n;
-    int *rowptr, *col;   /* CSR, diagonal stored first in each row */
+    int64_t *rowptr;     /* [n + 1] CSR row starts: 64-bit, the entry count passes INT_MAX (nbr.h) */
+    int *col;            /* column indices, the diagonal stored first in each row */
     double *val;
     size_t nnz_cap;
     int n_cap;
     double *r, *z, *d, *q, *part; /* work vectors, block partial sums */
 } ppe_sys;
 
-/* Make room for n rows and nnz entries (keeps previous capacity). */
+/* Make room for n rows and nnz entries (keeps previous capacity).  MF_EINPUT beyond
+ * PPE_ROWS_MAX rows, before any allocation. */
 mf_status ppe_reserve(ppe_sys *s, int n, size_t nnz, mf_err *e);
 
 /* Solve A x = b by PCG (precond 0: none, 1: Jacobi) from the initial guess in x, until
