@@ -73,3 +73,11 @@ strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s) ' 
 $S "$TMP/h.h5" -o "$TMP/p4" --quiet --set mps.ppe_tol=1e-3 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "ppe_fail_residual: 0.0001 is below ppe_tol 0.001" "$TMP/err" && [ ! -e "$TMP/p4" ] \
     && ok "ppe_fail_residual below ppe_tol is refused (exit 2, nothing written)" || ko "ppe_fail_residual below ppe_tol" "rc $rc: $(cat "$TMP/err")"
+
+# -- a former buried constant is a case key now and acts: a wider Verlet skin, fewer rebuilds
+$BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/db6.h5" -q --set mps.neighbour_skin=0.6
+$S "$TMP/db.h5" -o "$TMP/k3" --threads 1 --quiet --set time.end=0.05 2>"$TMP/err"
+$S "$TMP/db6.h5" -o "$TMP/k6" --threads 1 --quiet --set time.end=0.05 2>>"$TMP/err"
+n3=$(val neighbour_rebuilds "$TMP/k3") n6=$(val neighbour_rebuilds "$TMP/k6")
+[ -n "$n3" ] && [ -n "$n6" ] && [ "$n6" -lt "$n3" ] \
+    && ok "mps.neighbour_skin acts: $n3 rebuilds at 0.3 l0, $n6 at 0.6 l0" || ko "mps.neighbour_skin acts" "$n3 / $n6: $(cat "$TMP/err")"
