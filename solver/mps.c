@@ -54,9 +54,19 @@ static double dist(const double *a, const double *b, int dim, double r[3])
     return sqrt(d2);
 }
 
+_Static_assert(3LL * MPS_NP_MAX <= INT_MAX, "x[3 i + q] for i < MPS_NP_MAX is an int index");
+
+mf_status mps_check_size(int np, mf_err *e)
+{
+    if (np < 0 || np > MPS_NP_MAX)
+        return MF_ERR(e, MF_EINPUT, "model of %d particles: more than the %d the solver can index", np, MPS_NP_MAX);
+    return MF_OK;
+}
+
 mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
 {
     memset(s, 0, sizeof *s);
+    MF_CHECK(e, mps_check_size(m->np, e));
     mps_params *p = &s->par;
     p->dim = m->dim;
     p->l0 = m->l0;
@@ -72,14 +82,19 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->coll_dist = c->coll_dist * m->l0;
     p->coll_e = c->coll_e;
     p->shift = c->shift;
+    p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
     p->clamp_neg = c->clamp_neg;
     p->wall_limit = c->wall_limit;
     p->hydro_split = c->hydro_split;
+    p->split_col = c->split_col * m->l0;
+    p->split_q_off = c->split_q_off;
+    p->split_q_full = c->split_q_full;
     p->ppe_tol = c->ppe_tol;
     p->ppe_maxit = c->ppe_maxit;
+    p->ppe_fail = c->ppe_fail;
     p->precond = c->precond;
-    p->skin = 0.3 * m->l0;
+    p->skin = c->skin * m->l0;
     double L = (c->wall_layers + c->dummy_layers) * m->l0;
     for (int a = 0; a < 3; a++) {
         p->in_lo[a] = a == 2 ? m->origin[2] : 0;
@@ -206,9 +221,10 @@ static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
 static mf_status short_list(mps_sys *s, mf_err *e)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, np = s->np, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, np = s->np, dim = p->dim;
     double cut = p->re_n + p->skin;
-    int *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
+    nbr_off *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
     if (!ss)
         return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
     s->sstart = ss;
@@ -216,27 +232,25 @@ static mf_status short_list(mps_sys *s, mf_err *e)
     for (int i = 0; i < np; i++) {
         int cnt = 0;
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++)
+        for (nbr_off k = st[i]; k < st[i + 1]; k++)
             cnt += dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut;
         ss[i + 1] = cnt;
     }
-    ss[0] = 0;
-    for (int i = 0; i < np; i++)
-        ss[i + 1] += ss[i];
-    if ((size_t)ss[np] + 1 > s->scap) {
-        size_t cap = (size_t)ss[np] * 5 / 4 + 64;
+    nbr_off npair = nbr_offsets(ss, np);
+    if ((size_t)npair + 1 > s->scap) {
+        size_t cap = (size_t)npair * 5 / 4 + 64;
         int *q = realloc(s->sidx, cap * sizeof *q);
         if (!q)
-            return MF_ERR(e, MF_ENOMEM, "out of memory for %d short neighbour pairs", ss[np]);
+            return MF_ERR(e, MF_ENOMEM, "out of memory for %lld short neighbour pairs", (long long)npair);
         s->sidx = q;
         s->scap = cap;
     }
     int *si = s->sidx;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
-        int kk = ss[i];
+        nbr_off kk = ss[i];
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++)
+        for (nbr_off k = st[i]; k < st[i + 1]; k++)
             if (dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut)
                 si[kk++] = nb[k];
     }
@@ -309,7 +323,8 @@ static double max_disp(const mps_sys *s)
 static void explicit_accel(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, dim = p->dim;
     double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -317,7 +332,7 @@ static void explicit_accel(mps_sys *s)
             continue;
         double a[3] = {0, 0, 0}, r[3];
         const double *vi = &s->v[3 * i];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
@@ -338,13 +353,14 @@ static void collisions(mps_sys *s, double dt)
     const mps_params *p = &s->par;
     if (p->coll_dist <= 0)
         return;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         double d[3] = {0, 0, 0}, r[3];
         if (s->type[i] == PT_FLUID)
-            for (int k = st[i]; k < st[i + 1]; k++) {
+            for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (!LIVE(s->type[j]))
                     continue;
@@ -381,7 +397,8 @@ static void collisions(mps_sys *s, double dt)
 static void density_and_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cs = -p->shift * p->l0 * p->l0 * dim / p->n0;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
@@ -392,7 +409,7 @@ static void density_and_surface(mps_sys *s)
         }
         double n = 0, F[3] = {0, 0, 0}, G[3] = {0, 0, 0}, r[3];
         int live = 0;
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (s->type[j] == PT_ESCAPED)
                 continue;
@@ -425,20 +442,20 @@ static void density_and_surface(mps_sys *s)
 /* The free-surface correction of the shift (as in Lind et al. 2012): a particle on the
  * surface or with a surface neighbour keeps only the part of dr tangent to the surface
  * (normal F_i/|F_i|), since its number-density gradient there reflects the missing air,
- * not disorder.  Then the shift is capped at MPS_SHIFT_MAX l0 per step. */
-#define MPS_SHIFT_MAX 0.05
+ * not disorder.  Then the shift is capped at mps.shifting_cap l0 per step. */
 static void shift_surface(mps_sys *s)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim;
-    double cap = MPS_SHIFT_MAX * p->l0, re2 = p->re_n * p->re_n;
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim;
+    double cap = p->shift_cap, re2 = p->re_n * p->re_n;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
         double *d = &s->ds[3 * i], r[3];
         int near = s->surf[i];
-        for (int k = st[i]; k < st[i + 1] && !near; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1] && !near; k++) {
             int j = nb[k];
             double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
             near = s->type[j] == PT_FLUID && s->surf[j] && rij * rij < re2;
@@ -460,12 +477,13 @@ static void shift_surface(mps_sys *s)
 static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 {
     const mps_params *p = &s->par;
-    const int *st = s->nl.start, *nb = s->nl.idx, dim = p->dim;
+    const nbr_off *st = s->nl.start;
+    const int *nb = s->nl.idx, dim = p->dim;
     int np = s->np, n = 0;
     for (int i = 0; i < np; i++)
         s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n++ : -1;
     MF_CHECK(e, ppe_reserve(&s->ppe, n, 0, e));
-    int *rp = s->ppe.rowptr;
+    nbr_off *rp = s->ppe.rowptr;
     /* pass 1: entries per row (diagonal + unknown neighbours within re_lap).  Filling rows
      * sized by the Verlet list in one pass instead (tried) spreads the matrix over 1.7 times
      * the memory, and the 3-D tank's matvec ran three times slower: the packed matrix is what
@@ -477,7 +495,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             continue;
         int cnt = 1;
         double r[3];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (s->row[j] >= 0) {
                 double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
@@ -486,10 +504,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         }
         rp[s->row[i] + 1] = cnt;
     }
-    rp[0] = 0;
-    for (int r = 0; r < n; r++)
-        rp[r + 1] += rp[r];
-    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)rp[n], e));
+    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)nbr_offsets(rp, n), e));
     rp = s->ppe.rowptr;
     int *col = s->ppe.col;
     double *val = s->ppe.val;
@@ -500,10 +515,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         int ri = s->row[i];
         if (ri < 0)
             continue;
-        int k0 = rp[ri], kk = k0 + 1;
+        nbr_off k0 = rp[ri], kk = k0 + 1;
         double diag = 0, div = 0, r[3];
         const double *vi = &s->v[3 * i];
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
@@ -533,10 +548,11 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 
 /* ---- the hydrostatic split ---------------------------------------------------------- */
 
-#define SPLIT_COL 2.0    /* column width, l0 */
-#define SPLIT_CELLS 5e7  /* larger occupancy grids (a very tall or wide scene): no split */
-#define SPLIT_Q_OFF 0.2  /* column pressure ratios q (see split_field) where the split is off, */
-#define SPLIT_Q_FULL 0.5 /* and where it is fully on */
+/* The occupancy grid holds one byte per l0 cell of each column.  The paper's 3-D tank at
+ * l0 = 7 mm, fluid from floor to roof, needs 65.5 x 9.5 x 73.6 = 4.6e4 cells; beyond 5e7
+ * (50 MB, a thousand times that) the fluid has spread far beyond any tank the split is for
+ * (particles thrown out): the step fails rather than allocate the grid. */
+#define SPLIT_CELLS 5e7
 
 /* The depth profile of the split's R = rho g ramp(h - y): u for u > b, 0 for u < -b, and
  * (u + b)^2 / (4 b) in between (continuous slope, so the exact gradient has no step that
@@ -573,7 +589,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
             }
     if (!(lo[0] <= hi[0]))
         return MF_OK; /* no fluid: no split */
-    double b = SPLIT_COL * p->l0, cy = p->l0;
+    double b = p->split_col, cy = p->l0;
     double fx = (hi[0] - lo[0]) / b + 1, fz = dim == 3 ? (hi[2] - lo[2]) / b + 1 : 1, fy = (hi[1] - lo[1]) / cy + 1;
     if (fx * fz * fy > SPLIT_CELLS)
         return MF_ERR(e, MF_ENUM,
@@ -659,7 +675,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
         }
     /* the amplitude a_c of each column's profile R0_c(y): from q, the least-squares ratio of
      * max(P, 0) to R0_c over the column's fluid (about 1.2 at rest: R0 starts M l0 down),
-     * a_c = 1 for q >= SPLIT_Q_FULL, 0 for q <= SPLIT_Q_OFF, linear between.  Where the
+     * a_c = 1 for q >= mps.split_q_full, 0 for q <= mps.split_q_off, linear between.  Where the
      * pressure is far below hydrostatic (the first steps from rest, a column in free fall)
      * P - R would be clamped to 0 and R's exact gradient alone would hold the fluid up: there
      * the split steps aside and the paper's gradient acts. */
@@ -677,7 +693,7 @@ static mf_status split_field(mps_sys *s, const double *P, mf_err *e)
         }
 #undef SPLIT_COLUMN
     for (size_t c = 0; c < nc; c++)
-        sp->amp[c] = srr[c] > 0 ? fmin(1, fmax(0, (spr[c] / srr[c] - SPLIT_Q_OFF) / (SPLIT_Q_FULL - SPLIT_Q_OFF))) : 0;
+        sp->amp[c] = srr[c] > 0 ? fmin(1, fmax(0, (spr[c] / srr[c] - p->split_q_off) / (p->split_q_full - p->split_q_off))) : 0;
     sp->on = 1;
     return MF_OK;
 }
@@ -759,7 +775,8 @@ static mf_status split_eval(mps_sys *s, const double *P, int *on, mf_err *e)
 static double accel_model(const mps_sys *s, const double *P, double *acc)
 {
     const mps_params *p = &s->par;
-    const int *st = s->sstart, *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
+    const nbr_off *st = s->sstart;
+    const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cg = dim / p->n0, amax = 0;
 #pragma omp parallel for schedule(static) reduction(max : amax)
     for (int i = 0; i < s->np; i++) {
@@ -767,13 +784,13 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
             continue;
         double g[3] = {0, 0, 0}, r[3], pi = clampv(p, P[i]), pmin = pi;
         if (p->grad == GRAD_MIN)
-            for (int k = st[i]; k < st[i + 1]; k++) {
+            for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (LIVE(s->type[j]) && clampv(p, P[j]) < pmin &&
                     mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
                     pmin = clampv(p, P[j]);
             }
-        for (int k = st[i]; k < st[i + 1]; k++) {
+        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
@@ -986,9 +1003,14 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
     MF_CHECK(e, assemble(s, dt, e));
     stt->nunknown = s->ppe.n;
     stt->ppe_iter = ppe_pcg(&s->ppe, s->rhs, s->sol, p->ppe_tol, p->ppe_maxit, p->precond, &stt->ppe_relres);
-    if (!(stt->ppe_relres < 1e-2) && s->ppe.n > 0)
-        return MF_ERR(e, MF_ENUM, "pressure solve diverged: relative residual %.3g after %d iterations (%d unknowns)",
-                      stt->ppe_relres, stt->ppe_iter, s->ppe.n);
+    if (s->ppe.n > 0 && !(stt->ppe_relres <= p->ppe_fail))
+        return MF_ERR(e, MF_ENUM,
+                      "pressure solve stopped short: relative residual %.3g after %d iterations (mps.ppe_maxit = %d), "
+                      "above mps.ppe_fail_residual = %g (%d unknowns)",
+                      stt->ppe_relres, stt->ppe_iter, p->ppe_maxit, p->ppe_fail, s->ppe.n);
+    /* ppe_pcg stops on |r| <= tol |b|; the quotient |r| / |b| it reports can exceed tol by
+     * rounding, so a solve counts as short only beyond that */
+    stt->ppe_short = s->ppe.n > 0 && stt->ppe_relres > p->ppe_tol * (1 + 1e-12);
     int nsurf = 0;
     for (int i = 0; i < s->np; i++) {
         s->p[i] = s->row[i] >= 0 ? s->sol[s->row[i]] : 0.0;

@@ -14,6 +14,8 @@
 #ifndef MF_MPS_H
 #define MF_MPS_H
 
+#include <limits.h>
+
 #include "case.h"
 #include "model.h"
 #include "motion.h"
@@ -30,13 +32,16 @@ typedef struct mps_params {
     double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
     double coll_dist, coll_e;     /* m, - */
     double shift;                 /* particle shifting coefficient A (0: off) */
+    double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */
     int clamp_neg;                /* gradient of max(P, 0) */
     int wall_limit;               /* walls' inner surfaces are a hard limit for fluid */
     double hydro_split;           /* > 0: R, hydrostatic below this many l0 under the local top
                                    * of the fluid, applied exactly; the PPE and the gradient
                                    * model see P - R (mps_split) */
-    double ppe_tol;
+    double split_col;             /* the split's column width, m */
+    double split_q_off, split_q_full; /* column pressure ratios: split off / fully on */
+    double ppe_tol, ppe_fail;     /* relative residuals: tolerance; above ppe_fail the step fails */
     int ppe_maxit, precond;
     double skin;                  /* Verlet skin, m */
     double box_lo[3], box_hi[3];  /* tank frame: outside the wall shell a fluid particle has escaped */
@@ -47,7 +52,8 @@ typedef struct mps_params {
 
 typedef struct mps_step_stats {
     int ppe_iter;                 /* PCG iterations */
-    double ppe_relres;
+    double ppe_relres;            /* |r| / |b| at the end of the solve (0: no unknowns) */
+    int ppe_short;                /* the solve ended above ppe_tol (counted by the run) */
     int nunknown, nsurface;
     int rebuilt;                  /* neighbour lists rebuilt this step */
     int escaped_now;              /* particles that escaped this step */
@@ -84,7 +90,8 @@ typedef struct mps_sys {
     int *row, *perm;
     void *tmp;
     nbr_list nl;                  /* pairs within max(re_n, re_lap) + skin */
-    int *sstart, *sidx;           /* the same pairs within re_n + skin, same order (short operators) */
+    nbr_off *sstart;              /* [np + 1] offsets into sidx */
+    int *sidx;                    /* the same pairs within re_n + skin, same order (short operators) */
     size_t scap;
     ppe_sys ppe;
     int built;
@@ -102,6 +109,12 @@ static inline double mps_w(double r, double re)
 void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, double *n0, double *n0_lap, double *lambda,
                            double *F0);
 
+/* Particles the solver can hold: [np][3] arrays are indexed 3 i + q in int. */
+#define MPS_NP_MAX (INT_MAX / 3)
+
+/* MF_EINPUT with a message if np particles exceed MPS_NP_MAX (checked by mps_init first). */
+mf_status mps_check_size(int np, mf_err *e);
+
 /* Set up from the model (all particles, in model order, then cell-sorted) and the case. */
 mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e);
 void mps_release(mps_sys *s);
@@ -118,7 +131,9 @@ mf_status mps_relist(mps_sys *s, mf_err *e);
 /* Advance from t to t + dt: viscosity and gravity, move; with the hydrostatic split its
  * exact -grad R / rho (mps_split); number density, free surface, shifting, the PPE (for
  * P - R with the split); the pressure correction; the guards.  Numerical failures and a
- * split that cannot be built return an error naming the cause. */
+ * split that cannot be built return an error naming the cause; so does a PPE solve that
+ * ends above mps.ppe_fail_residual (MF_ENUM, before its pressures are used).  One that ends
+ * between ppe_tol and that bound sets st->ppe_short: the run counts and warns. */
 mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *st, mf_err *e);
 
 /* The pressure acceleration -<grad P>_i / rho of every fluid particle (eq. 4, or the min
