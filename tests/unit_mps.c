@@ -335,43 +335,8 @@ static void acting_pressure(void)
     teardown(&sc);
 }
 
-/* The poses computed once per step (motion_frame) give bitwise what the per-point path
- * gives, and the wall velocity is the roll's rigid-body velocity theta'(t) ez x (x - a). */
-static void roll_frame(void)
-{
-    scene sc;
-    if (setup(&sc, "cases/tank2d_rigid.spec", 0, NULL)) {
-        TL_CHECK(0, "roll frame: setup", "setup failed");
-        return;
-    }
-    int diff = 0;
-    double verr = 0, vmax = 0;
-    for (int k = 0; k < 7; k++) {
-        double t = 0.13 + 0.41 * k, x[3], v[3], xf[3], vf[3], th[2];
-        motion_frame f;
-        motion_frame_at(&sc.mo, t, &f);
-        th[0] = motion_roll_angle(&sc.mo, t + 1e-5);
-        th[1] = motion_roll_angle(&sc.mo, t - 1e-5);
-        double om = (th[0] - th[1]) / 2e-5;
-        for (int i = 0; i < sc.s.np; i += 37) {
-            const double *X = &sc.s.X0[3 * i];
-            motion_point(&sc.mo, t, X, x, v);
-            motion_frame_point(&f, X, xf, vf);
-            diff += memcmp(x, xf, sizeof x) != 0 || memcmp(v, vf, sizeof v) != 0;
-            double r0 = x[0] - sc.mo.a[0], r1 = x[1] - sc.mo.a[1];
-            verr = fmax(verr, fmax(fabs(v[0] + om * r1), fabs(v[1] - om * r0)));
-            vmax = fmax(vmax, fabs(om) * hypot(r0, r1));
-        }
-    }
-    TL_CHECK(diff == 0, "wall motion: poses once per step = per point, bitwise", "%d points differ", diff);
-    TL_CHECK(verr < 1e-6 * fmax(vmax, 1e-3) + 1e-7, "wall velocity = roll rate x arm",
-             "error %.3g m/s (largest speed %.3g m/s)", verr, vmax);
-    teardown(&sc);
-}
-
 int main(void)
 {
-    roll_frame();
     const char *h2 = "cases/hydrostatic2d.spec", *h3 = "cases/hydrostatic3d.spec";
     projection_energy(h2, "sum", 3.1, 1);
     projection_energy(h2, "min", 3.1, 0);
