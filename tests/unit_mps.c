@@ -8,7 +8,14 @@
  *     the Laplacian is too weak for the divergence of the gradient (over-correction);
  *   - one bare projection step of a solenoidal field (the column's first sloshing mode) keeps
  *     its energy on the lattice, and loses about 1e-4 of it on a jittered packing: a loss
- *     per step, so the wave's damping grows as 1/dt (issue 3);
+ *     per step, so the wave's damping grows as 1/dt (issue 3); asserted: at most the
+ *     consistency estimate (a/l0)^2 k l0;
+ *   - eq. 7 (lambda) and n0 against sums over the particles' own neighbours and against the
+ *     continuous limit; eqs. 4-6 as the step computes them (mps_pressure_accel, the PPE row,
+ *     the PPE source) exact on quadratic fields on a full lattice, second order on a sin
+ *     field; which forms (sum / min gradient, V_j - V_i divergence) the code takes;
+ *   - the PPE matrix of a dam break in progress: symmetric bitwise, the surface eliminated,
+ *     diagonally dominant, positive definite;
  *   - given the exact hydrostatic pressure on a jittered column, the hydrostatic split
  *     (mps.hydrostatic_split) cuts the pressure acceleration's error by over half: the sum
  *     form's zeroth-order term no longer sees the absolute pressure;
@@ -17,6 +24,7 @@
  *     particle stays beyond;
  *   - a lone fluid particle far above the column is a free-surface particle (P = 0) and the
  *     step stays finite. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,15 +151,17 @@ static void projection_energy(const char *path, const char *form, double re_lap,
  * of the column's potential flow, phi = cos(k x) cosh(k y), k = pi / W.  The exact
  * projection keeps all of it; what the MPS projection removes per step is removed again at
  * every step, so the wave's damping per period grows as 1/dt. */
-static double wave_kept(const char *path, double re_lap, double jitter)
+static double wave_kept(const char *path, double re_lap, double jitter, double spacing)
 {
     char *sets[] = {"fluid.gravity=0", "fluid.viscosity=0", "mps.gamma=0", "mps.collision_distance=0",
-                    "mps.clamp_negative=no", NULL};
-    char rl[64];
+                    "mps.clamp_negative=no", NULL, NULL};
+    char rl[64], sl[64];
     snprintf(rl, sizeof rl, "mps.re_laplacian=%g", re_lap);
+    snprintf(sl, sizeof sl, "fluid.spacing=%g", spacing);
     sets[5] = rl;
+    sets[6] = sl;
     scene sc;
-    if (setup(&sc, path, 6, sets))
+    if (setup(&sc, path, 7, sets))
         return -1;
     mps_sys *s = &sc.s;
     double l0 = s->par.l0, W = 0;
@@ -335,8 +345,621 @@ static void acting_pressure(void)
     teardown(&sc);
 }
 
+
+/* ---- the operators of eqs. 4-7 on the initial lattice --------------------------------- */
+
+/* The paper's moments of the kernel over the unit ball, I_n = int_0^1 (1 / (0.85 u + 0.15) - 1)
+ * u^n du, in closed form: J_n = int_0^1 u^n / (a u + b) du, J_0 = ln((a + b) / b) / a,
+ * J_n = (1 / n - b J_{n-1}) / a (forward recursion: errors shrink by b / a = 0.18 a step). */
+static double kernel_moment(int n)
+{
+    const double a = 0.85, b = 0.15;
+    double J = log((a + b) / b) / a;
+    for (int k = 1; k <= n; k++)
+        J = (1.0 / k - b * J) / a;
+    return J - 1.0 / (n + 1);
+}
+
+/* eq. 7 against its continuous limit.  On a lattice of spacing l0 << re the sums become
+ * integrals over the ball: n0 l0^d -> int W dV = S_d re^d I_{d-1} and lambda -> re^2 I_{d+1} /
+ * I_{d-1} (S_d = 2 pi, 4 pi).  The leading difference is the excluded centre j = i, which the
+ * integral counts with W(0) = 1/0.15 - 1: n0 l0^d = int W dV - W(0) l0^d + ..., lambda up by
+ * the same relative amount, eps_c = W(0) (l0/re)^d / (S_d I_{d-1}); the next terms (the kernel's
+ * cone at r = 0, its kink at re) are smaller by a factor l0/re.  Asserted: within 2 eps_c at
+ * re = 32 l0 (2-D) and 16 l0 (3-D).  At the code's radii the lattice differs from the limit by
+ * tens of per cent (printed): eq. 7 must be the lattice sum, as the code computes it. */
+static void lattice_continuum(int dim)
+{
+    const double l0 = 0.01, w0 = 1 / 0.15 - 1, Sd = dim == 2 ? 2 * 3.14159265358979323846 : 4 * 3.14159265358979323846;
+    double I0 = Sd * kernel_moment(dim - 1), lam_c = kernel_moment(dim + 1) / kernel_moment(dim - 1);
+    const double radii[] = {2.1, 3.1, 4.0};
+    for (int k = 0; k < 3; k++) {
+        double n0, n0l, lam, F0;
+        mps_lattice_constants(dim, l0, radii[k] * l0, radii[k] * l0, &n0, &n0l, &lam, &F0);
+        printf("# %d-D lattice, re = %.1f l0: lambda / re^2 = %.5f (continuous limit %.5f, %+.1f %%), "
+               "n0 (l0/re)^d = %.4f (limit %.4f)\n", dim, radii[k], lam / pow(radii[k] * l0, 2), lam_c,
+               100 * (lam / pow(radii[k] * l0, 2) / lam_c - 1), n0 / pow(radii[k], dim), I0);
+    }
+    double N = dim == 2 ? 32 : 16, re = N * l0, n0, n0l, lam, F0;
+    mps_lattice_constants(dim, l0, re, re, &n0, &n0l, &lam, &F0);
+    double ec = w0 / (pow(N, dim) * I0), dl = lam / (re * re) / lam_c - 1, dn = n0 / pow(N, dim) / I0 - 1;
+    char name[200];
+    snprintf(name, sizeof name, "%d-D eq. 7 at re = %g l0: lambda and n0 = the continuous limit up to the lattice's "
+             "missing centre (%.2e), within 2x", dim, N, ec);
+    TL_CHECK(fabs(dl) <= 2 * ec && fabs(dn) <= 2 * ec, name, "lambda off by %.3e, n0 by %.3e, allowed %.3e", dl, dn,
+             2 * ec);
+}
+
+/* points of the integer lattice (without 0) closer than R */
+static int lattice_count(int dim, double R)
+{
+    int K = (int)ceil(R) + 1, n = 0;
+    for (int k = dim == 3 ? -K : 0; k <= (dim == 3 ? K : 0); k++)
+        for (int j = -K; j <= K; j++)
+            for (int i = -K; i <= K; i++)
+                n += (i || j || k) && sqrt((double)(i * i + j * j + k * k)) < R;
+    return n;
+}
+
+/* Whether particle i sees a perfect lattice out to R + 0.25 l0: the right number of
+ * particles, each within 1e-9 l0 of a lattice site around i, all fluid and, if unknown, PPE
+ * unknowns. */
+static int full_lattice(const mps_sys *s, int i, double R, int unknown)
+{
+    const double l0 = s->par.l0, *xi = &s->x[3 * i];
+    int dim = s->par.dim, n = 0, ok = 1;
+    for (int j = 0; j < s->np; j++) {
+        if (j == i)
+            continue;
+        double d2 = 0, off = 0;
+        for (int q = 0; q < dim; q++) {
+            double u = (s->x[3 * j + q] - xi[q]) / l0;
+            d2 += u * u;
+            off = fmax(off, fabs(u - round(u)));
+        }
+        if (sqrt(d2) < R / l0 + 0.25) {
+            n++;
+            ok &= off < 1e-9 && s->type[j] == PT_FLUID && (!unknown || s->row[j] >= 0);
+        }
+    }
+    return ok && n == lattice_count(dim, R / l0 + 0.25);
+}
+
+/* The fluid particle nearest the middle of the fluid's bounding box that sees a perfect
+ * lattice of PPE unknowns out to the larger radius (candidates within 3 l0 of the middle,
+ * nearest first); -1 if none does. */
+static int lattice_particle(const mps_sys *s)
+{
+    double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30}, c[3], l0 = s->par.l0;
+    for (int i = 0; i < s->np; i++)
+        if (s->type[i] == PT_FLUID)
+            for (int q = 0; q < 3; q++)
+                lo[q] = fmin(lo[q], s->x[3 * i + q]), hi[q] = fmax(hi[q], s->x[3 * i + q]);
+    for (int q = 0; q < 3; q++)
+        c[q] = 0.5 * (lo[q] + hi[q]);
+    double last = -1;
+    for (int tries = 0; tries < 400; tries++) {
+        int best = -1;
+        double bd = 9 * l0 * l0;
+        for (int i = 0; i < s->np; i++)
+            if (s->type[i] == PT_FLUID) {
+                double d = 0;
+                for (int q = 0; q < 3; q++)
+                    d += (s->x[3 * i + q] - c[q]) * (s->x[3 * i + q] - c[q]);
+                d += 1e-12 * l0 * l0 * i / s->np; /* ties broken by slot: each candidate once */
+                if (d > last && d < bd)
+                    bd = d, best = i;
+            }
+        if (best < 0)
+            return -1;
+        if (full_lattice(s, best, fmax(s->par.re_lap, s->par.re_n), 1))
+            return best;
+        last = bd;
+    }
+    return -1;
+}
+
+typedef struct field {
+    int kind;        /* 0: polynomial (the operator's exactness), 1: sin */
+    double p0, g[3], H[9], k[3], c0;
+} field;
+
+/* phi(x) at x' = x - xc: p0 + g.x' + x'.H x' / 2, or p0 sin(k.x' + c0); its gradient and
+ * Laplacian */
+static double field_at(const field *f, const double *x, const double *xc, double grad[3], double *lap)
+{
+    double u[3] = {x[0] - xc[0], x[1] - xc[1], x[2] - xc[2]};
+    if (f->kind == 0) {
+        double v = f->p0;
+        for (int a = 0; a < 3; a++) {
+            double hu = f->H[3 * a] * u[0] + f->H[3 * a + 1] * u[1] + f->H[3 * a + 2] * u[2];
+            v += f->g[a] * u[a] + 0.5 * u[a] * hu;
+            if (grad)
+                grad[a] = f->g[a] + hu;
+        }
+        if (lap)
+            *lap = f->H[0] + f->H[4] + f->H[8];
+        return v;
+    }
+    double ph = f->k[0] * u[0] + f->k[1] * u[1] + f->k[2] * u[2] + f->c0, k2 = 0;
+    for (int a = 0; a < 3; a++) {
+        if (grad)
+            grad[a] = f->p0 * f->k[a] * cos(ph);
+        k2 += f->k[a] * f->k[a];
+    }
+    if (lap)
+        *lap = -k2 * f->p0 * sin(ph);
+    return f->p0 * sin(ph);
+}
+
+typedef struct op_err {
+    int ok;                       /* the scene ran and its middle particle has a full lattice */
+    double n0, lam, n;            /* relative errors: n0 and lambda (independent sums), the step's n_i */
+    double tol_lat;               /* their round-off tolerance */
+    double lap, grad_sum, grad_min, div; /* errors on the field, each relative to its exact value's size */
+    double tol_lap, tol_grad, tol_div;   /* round-off bounds (polynomial fields) */
+} op_err;
+
+/* Round-off bound of a sum over N neighbours whose terms are at most S in size in all: the
+ * sum's roundings (N eps) plus the rounding of the positions, eps |x| per coordinate, i.e.
+ * relative eps |x| / l0 in each r_ij, taken 8 times (|r W'(r) / W| and 1 / r^2 amplify it by a
+ * few): eps (N + 8 |x| / l0) S. */
+static double roundoff(int N, double xmax, double l0, double S)
+{
+    return DBL_EPSILON * (N + 8 * xmax / l0) * S;
+}
+
+#define DT_FROZEN 1e-20 /* s: a step so short that r* = r + dt V* rounds back to r (|V| <= 1 m/s) */
+
+/* The operators the step uses, at the middle particle i of a full lattice (fluid block of
+ * the case at spacing l0, Laplacian radius re_lap l0), on field f (scalar) and fv (velocity,
+ * component q from field fv[q]):
+ *   - n0, n0_lap, lambda (eq. 7) of the code against the sums over i's actual neighbours, and
+ *     the step's own n_i;
+ *   - Laplacian, eq. 6: row i of the assembled PPE matrix, A = -<lap>, applied to phi;
+ *   - gradient, eq. 4 (sum form) and the min form: mps_pressure_accel on P = phi, the
+ *     code's -<grad P>/rho;
+ *   - divergence, eq. 5: the PPE right-hand side of a step of dt = DT_FROZEN with gamma = 0,
+ *     b_i = -(rho/dt) <div V*>_i, V* = V (no gravity, no viscosity); at that dt no particle
+ *     moves (checked bitwise), so the divergence is taken on the lattice. */
+static op_err lattice_ops(const char *path, double l0, double re_lap, const field *f, const field fv[3])
+{
+    op_err r = {0};
+    char sl[64], rl[64];
+    snprintf(sl, sizeof sl, "fluid.spacing=%g", l0);
+    snprintf(rl, sizeof rl, "mps.re_laplacian=%g", re_lap);
+    char *sets[] = {"fluid.gravity=0", "fluid.viscosity=0", "mps.gamma=0", "mps.collision_distance=0",
+                    "mps.clamp_negative=no", "mps.shifting=0", "mps.hydrostatic_split=0", "mps.gradient=sum", sl, rl};
+    scene sc;
+    if (setup(&sc, path, 10, sets))
+        return r;
+    mps_sys *s = &sc.s;
+    const mps_params *p = &s->par;
+    const int dim = p->dim, np = s->np;
+    mps_step_stats st;
+    mf_err e;
+    mf_err_clear(&e);
+    double *P = calloc((size_t)np, sizeof *P), *acc = calloc(3 * (size_t)np, sizeof *acc);
+    double *phr = calloc((size_t)np + 1, sizeof *phr), *x0 = malloc(3 * (size_t)np * sizeof *x0);
+    int i = -1;
+    /* at rest: the step builds the lists, n, the surface and the matrix on the lattice */
+    if (!P || !acc || !phr || !x0 || mps_step(s, &sc.mo, 0, 1e-4, &st, &e))
+        goto out;
+    if ((i = lattice_particle(s)) < 0)
+        goto out;
+    const double *xi = &s->x[3 * i];
+    double xmax = 0;
+    for (int q = 0; q < dim; q++)
+        xmax = fmax(xmax, fabs(xi[q]) + p->re_lap);
+
+    /* eq. 7 and the number density: independent sums over the neighbours' positions */
+    double sn = 0, sl_ = 0, slr2 = 0;
+    int nn = 0;
+    for (int j = 0; j < np; j++) {
+        double d = 0;
+        for (int q = 0; q < dim; q++)
+            d += (s->x[3 * j + q] - xi[q]) * (s->x[3 * j + q] - xi[q]);
+        d = sqrt(d);
+        if (j == i || d >= fmax(p->re_lap, p->re_n))
+            continue;
+        sn += mps_w(d, p->re_n);
+        sl_ += mps_w(d, p->re_lap);
+        slr2 += mps_w(d, p->re_lap) * d * d;
+        nn++;
+    }
+    r.n0 = fabs(p->n0 / sn - 1);
+    r.lam = fmax(fabs(p->lambda / (slr2 / sl_) - 1), fabs(p->n0_lap / sl_ - 1));
+    r.n = fabs(s->n[i] / p->n0 - 1);
+    r.tol_lat = roundoff(nn, xmax, l0, 1.0);
+
+    /* Laplacian: row i of A */
+    const ppe_sys *A = &s->ppe;
+    int ri = s->row[i];
+    double lap_ex, gex[3], S = 0, lap = 0;
+    for (int j = 0; j < np; j++)
+        if (s->row[j] >= 0)
+            phr[s->row[j]] = field_at(f, &s->x[3 * j], xi, NULL, NULL);
+    double phi_i = field_at(f, xi, xi, gex, &lap_ex);
+    for (int k = A->rowptr[ri]; k < A->rowptr[ri + 1]; k++) {
+        lap -= A->val[k] * phr[A->col[k]];
+        S += fabs(A->val[k]) * (fabs(phr[A->col[k]]) + fabs(phi_i));
+    }
+    double lscale = f->kind ? fabs(lap_ex) : fmax(fabs(lap_ex), 1e-300);
+    r.lap = fabs(lap - lap_ex) / lscale;
+    r.tol_lap = roundoff(A->rowptr[ri + 1] - A->rowptr[ri], xmax, l0, S) / lscale;
+
+    /* gradient, both forms */
+    double gn = sqrt(gex[0] * gex[0] + gex[1] * gex[1] + gex[2] * gex[2]);
+    for (int j = 0; j < np; j++)
+        P[j] = field_at(f, &s->x[3 * j], xi, NULL, NULL);
+    S = 0;
+    for (int j = 0; j < np; j++) {
+        double d = 0;
+        for (int q = 0; q < dim; q++)
+            d += (s->x[3 * j + q] - xi[q]) * (s->x[3 * j + q] - xi[q]);
+        d = sqrt(d);
+        if (j != i && d < p->re_n)
+            S += dim / p->n0 * (fabs(P[j]) + fabs(P[i])) * mps_w(d, p->re_n) / d;
+    }
+    r.tol_grad = roundoff(nn, xmax, l0, S) / gn;
+    for (int form = GRAD_SUM; form <= GRAD_MIN; form++) {
+        s->par.grad = form;
+        if (mps_pressure_accel(s, P, acc, &e) < 0)
+            goto out;
+        double err = 0;
+        for (int q = 0; q < dim; q++)
+            err = fmax(err, fabs(-p->rho * acc[3 * i + q] - gex[q]));
+        *(form == GRAD_SUM ? &r.grad_sum : &r.grad_min) = err / gn;
+    }
+    s->par.grad = GRAD_SUM;
+
+    /* divergence: a frozen step on V = fv near i (0 elsewhere) */
+    double div_ex = 0, Sv = 0;
+    memcpy(x0, s->x, 3 * (size_t)np * sizeof *x0);
+    for (int j = 0; j < np; j++) {
+        double d = 0;
+        for (int q = 0; q < dim; q++)
+            d += (s->x[3 * j + q] - xi[q]) * (s->x[3 * j + q] - xi[q]);
+        for (int q = 0; q < 3; q++)
+            s->v[3 * j + q] = 0;
+        if (s->type[j] == PT_FLUID && sqrt(d) < p->re_n + p->skin + l0)
+            for (int q = 0; q < dim; q++) {
+                double gq[3];
+                s->v[3 * j + q] = field_at(&fv[q], &s->x[3 * j], xi, j == i ? gq : NULL, NULL);
+                if (j == i)
+                    div_ex += gq[q];
+            }
+    }
+    for (int j = 0; j < np; j++) {
+        double d = 0, dv = 0;
+        for (int q = 0; q < dim; q++) {
+            d += (s->x[3 * j + q] - xi[q]) * (s->x[3 * j + q] - xi[q]);
+            dv += fabs(s->v[3 * j + q]) + fabs(s->v[3 * i + q]);
+        }
+        d = sqrt(d);
+        if (j != i && d < p->re_n)
+            Sv += dim / p->n0 * dv * mps_w(d, p->re_n) / d;
+    }
+    int id = s->id[i];
+    mps_step(s, &sc.mo, 0, DT_FROZEN, &st, &e); /* the PPE with its huge source may stop short: b is all we read */
+    int moved = 0, k = -1;
+    for (int j = 0; j < np; j++) {
+        moved += memcmp(&x0[3 * j], &s->x[3 * j], 3 * sizeof *x0) != 0;
+        if (s->id[j] == id)
+            k = j;
+    }
+    if (moved || st.rebuilt || k != i) {
+        fprintf(stderr, "unit_mps: the frozen step moved %d particles (rebuilt %d)\n", moved, st.rebuilt);
+        goto out;
+    }
+    double div = -s->rhs[s->row[i]] * DT_FROZEN / p->rho; /* b = -(1 - gamma) rho/dt <div V*> */
+    double dscale = f->kind ? fabs(div_ex) : fmax(fabs(div_ex), 1e-300);
+    r.div = fabs(div - div_ex) / dscale;
+    r.tol_div = roundoff(nn, xmax, l0, Sv) / dscale;
+    r.ok = 1;
+out:
+    if (!r.ok)
+        fprintf(stderr, "unit_mps: lattice operators on %s at l0 = %g: %s\n", path, l0,
+                i < 0 ? "no scene" : "no full-lattice particle or a failed step");
+    free(P);
+    free(acc);
+    free(phr);
+    free(x0);
+    teardown(&sc);
+    return r;
+}
+
+
+/* Polynomial fields: eqs. 4-6 reproduce them exactly on a full lattice, to round-off.  With
+ * r = r_j - r_i and phi_j - phi_i = g.r + r.H r / 2 (x' = 0 at i), the lattice's cubic symmetry
+ * (sum over j of any odd power of r is 0; sum_j W r_a r_b F(|r|) = delta_ab sum_j W r^2 F / d):
+ *   eq. 6: 2d/(n0 lambda) sum W (phi_j - phi_i) = 2d/(n0 lambda) (1/2) H_aa sum W r_a^2
+ *          = 2d/(n0 lambda) (1/2) tr H (n0 lambda / d) = tr H, exactly, because lambda (eq. 7)
+ *          is sum W r^2 / sum W over this very lattice and radius (n0 here the Laplacian's);
+ *   eq. 4: d/n0 sum (phi_j + phi_i) r / r^2 W = d/n0 [sum (g.r) r / r^2 W + 2 phi_i sum r / r^2 W
+ *          + (odd)] = d/n0 g (n0/d) + 0 = g; the min form's (phi_i - phi_min) sum r / r^2 W
+ *          vanishes alike, so both forms are exact (on a disordered packing they are not);
+ *   eq. 5: d/n0 sum (V_j - V_i).r / r^2 W = d/n0 G_ab sum r_a r_b / r^2 W = tr G.
+ * The quadratic parts are odd under r -> -r in eqs. 4-5 and cancel; in eq. 6 the linear part
+ * cancels.  A sin field is reproduced to O((k re)^2) (the next even term of the Taylor series):
+ * second order in l0 at a fixed re / l0. */
+static const field poly2 = {0, 2000, {3000, -9790, 0}, {4e4, 1.5e4, 0, 1.5e4, -2.5e4, 0, 0, 0, 0}, {0}, 0};
+static const field poly3 = {0, 2000, {3000, -9790, 1500}, {4e4, 1.5e4, -0.7e4, 1.5e4, -2.5e4, 0.9e4, -0.7e4, 0.9e4, 3e4}, {0}, 0};
+static const field vpoly[3] = {{0, 0.2, {0.8, -0.3, 0.5}, {6, 2, -1, 2, -3, 1.5, -1, 1.5, 4}, {0}, 0},
+                               {0, -0.1, {0.4, 0.6, -0.2}, {-2, 1, 3, 1, 5, -2, 3, -2, 1}, {0}, 0},
+                               {0, 0.05, {-0.3, 0.2, 0.9}, {1, -1, 2, -1, 2, 3, 2, 3, -5}, {0}, 0}};
+/* k re_lap = 0.5 at l0 = 1 cm, re_lap = 4 l0: in the asymptotic range, the O(l0^4) term small */
+static const field sin2 = {1, 1000, {0}, {0}, {7.5, 10, 0}, 0.7};
+static const field sin3 = {1, 1000, {0}, {0}, {6, 7.5, 8}, 0.7};
+static const field vsin2[3] = {{1, 0.2, {0}, {0}, {-10, 7.5, 0}, 0.3}, {1, 0.1, {0}, {0}, {5, 11.2, 0}, 1.3}, {0}};
+static const field vsin3[3] = {{1, 0.2, {0}, {0}, {-8, 6, 7.5}, 0.3}, {1, 0.1, {0}, {0}, {4, 9, -6}, 1.3},
+                               {1, 0.15, {0}, {0}, {9, -4, 6}, 2.1}};
+
+static void lattice_exact(const char *path, int dim, double l0, double re_lap)
+{
+    op_err r = lattice_ops(path, l0, re_lap, dim == 2 ? &poly2 : &poly3, vpoly);
+    char name[200];
+    snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: n0, n0_lap, lambda (eq. 7) = sums over the "
+             "particles' neighbours, and the step's n_i = n0", dim, re_lap);
+    TL_CHECK(r.ok && r.n0 <= r.tol_lat && r.lam <= r.tol_lat && r.n <= r.tol_lat, name,
+             "ok %d, rel. errors n0 %.3g, lambda/n0_lap %.3g, n_i %.3g; round-off bound %.3g", r.ok, r.n0, r.lam, r.n,
+             r.tol_lat);
+    snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: eq. 6 (PPE row) = tr H on a quadratic field, to round-off",
+             dim, re_lap);
+    TL_CHECK(r.ok && r.lap <= r.tol_lap, name, "rel. error %.3g, round-off bound %.3g", r.lap, r.tol_lap);
+    snprintf(name, sizeof name, "%d-D lattice: eq. 4 (sum and min forms) = the gradient of a quadratic field, to round-off",
+             dim);
+    TL_CHECK(r.ok && r.grad_sum <= r.tol_grad && r.grad_min <= r.tol_grad, name,
+             "rel. errors sum %.3g, min %.3g, round-off bound %.3g", r.grad_sum, r.grad_min, r.tol_grad);
+    snprintf(name, sizeof name, "%d-D lattice: eq. 5 (PPE source) = the divergence of a quadratic velocity, to round-off",
+             dim);
+    TL_CHECK(r.ok && r.div <= r.tol_div, name, "rel. error %.3g, round-off bound %.3g", r.div, r.tol_div);
+    printf("# %d-D lattice l0 = %g, re_lap = %g l0: rel. errors n0 %.2g lambda %.2g n_i %.2g (bound %.2g); "
+           "lap %.2g (%.2g), grad sum %.2g min %.2g (%.2g), div %.2g (%.2g)\n", dim, l0, re_lap, r.n0, r.lam, r.n,
+           r.tol_lat, r.lap, r.tol_lap, r.grad_sum, r.grad_min, r.tol_grad, r.div, r.tol_div);
+}
+
+/* A smooth non-polynomial field: the error falls as l0^2 at fixed re / l0.  Asserted order
+ * >= 1.8 between successive halvings (2 in theory; the O(l0^4) term lowers the coarse pair's
+ * estimate by (k re)^2 / some tens, a few hundredths). */
+static void lattice_converge(const char *path, int dim, double re_lap, int nl, const double *l0s)
+{
+    op_err r[4];
+    for (int k = 0; k < nl; k++)
+        r[k] = lattice_ops(path, l0s[k], re_lap, dim == 2 ? &sin2 : &sin3, dim == 2 ? vsin2 : vsin3);
+    const char *what[3] = {"eq. 6 Laplacian", "eq. 4 gradient (sum form)", "eq. 5 divergence"};
+    for (int o = 0; o < 3; o++) {
+        double worst = 1e30;
+        int ok = 1;
+        char buf[200] = "";
+        for (int k = 0; k < nl; k++) {
+            double ek = o == 0 ? r[k].lap : o == 1 ? r[k].grad_sum : r[k].div;
+            ok &= r[k].ok;
+            size_t n = strlen(buf);
+            snprintf(buf + n, sizeof buf - n, " %.3g", ek);
+            if (k > 0) {
+                double ep = o == 0 ? r[k - 1].lap : o == 1 ? r[k - 1].grad_sum : r[k - 1].div;
+                worst = fmin(worst, log(ep / ek) / log(l0s[k - 1] / l0s[k]));
+            }
+        }
+        char name[240];
+        snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: %s of a sin field converges at order %.2f >= 1.8 "
+                 "(rel. errors%s)", dim, re_lap, what[o], worst, buf);
+        TL_CHECK(ok && worst >= 1.8, name, "order %.3f", worst);
+    }
+}
+
+
+/* Which forms the code computes, where a full lattice cannot tell them apart: at a particle
+ * whose neighbourhood the free surface cuts, b = d/n0 sum_j r_ij / r_ij^2 W_ij != 0.
+ *   - eq. 4 as printed, (P_j + P_i): a uniform pressure p0 gives <grad P> = 2 p0 b (the sum
+ *     form's zeroth-order term), the min form exactly 0;
+ *   - eq. 5 takes V_j - V_i: a uniform velocity has divergence exactly 0 (a PPE source b_i = 0
+ *     under a frozen step), where (V_j + V_i) would give 2 V0.b. */
+static void operator_forms(void)
+{
+    char *sets[] = {"fluid.gravity=0", "fluid.viscosity=0", "mps.gamma=0", "mps.collision_distance=0",
+                    "mps.clamp_negative=no", "mps.shifting=0", "fluid.spacing=0.01"};
+    scene sc;
+    if (setup(&sc, "cases/hydrostatic2d.spec", 7, sets)) {
+        TL_CHECK(0, "operator forms: set up", "no scene");
+        return;
+    }
+    mps_sys *s = &sc.s;
+    const mps_params *p = &s->par;
+    mps_step_stats st;
+    mf_err e;
+    mf_err_clear(&e);
+    int np = s->np, top = -1, sub = -1, bad = mps_step(s, &sc.mo, 0, 1e-4, &st, &e);
+    double ytop = -1, l0 = p->l0, *P = calloc((size_t)np, sizeof *P), *acc = calloc(3 * (size_t)np, sizeof *acc);
+    for (int i = 0; i < np; i++)
+        if (s->type[i] == PT_FLUID)
+            ytop = fmax(ytop, s->x[3 * i + 1]);
+    top = nearest_fluid(s, 0.1, ytop);
+    sub = nearest_fluid(s, 0.1, ytop - l0);
+    /* b at both, from the positions; |b| > 1e-6 / l0 (its round-off is about 1e-14 / l0):
+     * the surface does cut the neighbourhood (one row missing at 2 l0 for the sub-surface
+     * particle: |b| = 0.86 1/m, against 85 1/m at the top) */
+    double bt[2] = {0, 0}, bs[2] = {0, 0}, S = 0;
+    for (int j = 0; j < np; j++)
+        for (int w = 0; w < 2; w++) {
+            int i = w ? sub : top;
+            double r[2] = {s->x[3 * j] - s->x[3 * i], s->x[3 * j + 1] - s->x[3 * i + 1]}, d = hypot(r[0], r[1]);
+            if (j == i || d >= p->re_n || !(s->type[j] == PT_FLUID || s->type[j] == PT_WALL))
+                continue;
+            double *b = w ? bs : bt;
+            for (int q = 0; q < 2; q++)
+                b[q] += 2.0 / p->n0 * r[q] / (d * d) * mps_w(d, p->re_n);
+            if (!w)
+                S += 2.0 / p->n0 * mps_w(d, p->re_n) / d;
+        }
+    const double p0 = 1500;
+    for (int j = 0; j < np; j++)
+        P[j] = p0;
+    double gs[2] = {0, 0}, gm[2] = {1, 1};
+    if (!bad && P && acc && mps_pressure_accel(s, P, acc, &e) >= 0)
+        for (int q = 0; q < 2; q++)
+            gs[q] = -p->rho * acc[3 * top + q];
+    s->par.grad = GRAD_MIN;
+    if (!bad && P && acc && mps_pressure_accel(s, P, acc, &e) >= 0)
+        for (int q = 0; q < 2; q++)
+            gm[q] = -p->rho * acc[3 * top + q];
+    s->par.grad = GRAD_SUM;
+    double err = fmax(fabs(gs[0] - 2 * p0 * bt[0]), fabs(gs[1] - 2 * p0 * bt[1])), bn = hypot(bt[0], bt[1]);
+    double tol = roundoff(20, 0.2, l0, 2 * p0 * S); /* 2 p0 S: the terms' sizes */
+    TL_CHECK(!bad && bn > 1e-6 / l0 && err <= tol, "eq. 4 is the sum form: a uniform pressure at the free surface gives "
+             "<grad P> = 2 p0 d/n0 sum r/r^2 W", "b = %.3g 1/m, got (%.6g, %.6g) Pa/m, want (%.6g, %.6g), error %.3g > %.3g",
+             bn, gs[0], gs[1], 2 * p0 * bt[0], 2 * p0 * bt[1], err, tol);
+    TL_CHECK(!bad && gm[0] == 0 && gm[1] == 0, "the min form (P_j - P_min) gives exactly 0 on a uniform pressure",
+             "got (%.3g, %.3g) Pa/m", gm[0], gm[1]);
+    /* a uniform velocity, frozen step: the source at the sub-surface particle (an unknown) */
+    for (int j = 0; j < np; j++)
+        if (s->type[j] == PT_FLUID)
+            s->v[3 * j] = 0.3, s->v[3 * j + 1] = -0.2;
+    int id = s->id[sub];
+    mps_step(s, &sc.mo, 0, DT_FROZEN, &st, &e);
+    int k = -1;
+    for (int j = 0; j < np; j++)
+        if (s->id[j] == id)
+            k = j;
+    TL_CHECK(!bad && k >= 0 && s->row[k] >= 0 && hypot(bs[0], bs[1]) > 1e-6 / l0 && s->rhs[s->row[k]] == 0,
+             "eq. 5 takes V_j - V_i: a uniform velocity has zero divergence where the surface cuts the neighbourhood",
+             "row %d, |b| %.3g 1/m, source %.3g", k >= 0 ? s->row[k] : -2, hypot(bs[0], bs[1]),
+             k >= 0 && s->row[k] >= 0 ? s->rhs[s->row[k]] : NAN);
+    free(P);
+    free(acc);
+    teardown(&sc);
+}
+
+/* The assembled PPE on a real configuration: the dam-break column (free surface, walls,
+ * dummies) after 40 steps of its collapse, positions irregular.  The matrix is -eq. 6 over
+ * the unknowns (fluid and walls, not on the free surface), the free-surface particles'
+ * P = 0 eliminated: their weights stay on the diagonal only.  Checked:
+ *   - A = A^T bitwise: A_ij = -c W(|r_j - r_i|) and |r_j - r_i| is the same bits both ways
+ *     (each component of r is negated exactly, the squares and their sum are the same), so
+ *     the assembly is symmetric by construction and anything but bitwise equality is a bug;
+ *   - diagonal first and positive, off-diagonals <= 0, and diag - sum |off| = c sum of W over
+ *     the live neighbours that are not unknowns (the eliminated Dirichlet couplings), to the
+ *     round-off of the sums: weakly diagonally dominant, strictly next to the surface;
+ *   - the rows are exactly the unknowns: a row for a live particle in the lists that is not
+ *     on the surface, none for surface particles (whose P is then exactly 0) or dummies;
+ *   - what PCG needs, positive definiteness: x^T A x > 0 for random x and for x = 1 (the
+ *     Laplacian's near-null vector, positive only through the Dirichlet couplings). */
+static void ppe_structure(void)
+{
+    scene sc;
+    if (setup(&sc, "cases/dambreak2d.spec", 0, NULL)) {
+        TL_CHECK(0, "PPE structure: set up", "no scene");
+        return;
+    }
+    mps_sys *s = &sc.s;
+    const mps_params *p = &s->par;
+    mps_step_stats st;
+    mf_err e;
+    mf_err_clear(&e);
+    int bad = 0, np = s->np;
+    for (int k = 0; k < 40 && !bad; k++)
+        bad = mps_step(s, &sc.mo, k * 2.5e-4, 2.5e-4, &st, &e);
+    /* then a frozen step: the matrix is assembled at r* = r + dt V*, the positions after the
+     * step are r* + dt^2 a; with the fluid stopped, no density term (gamma = 0: neither
+     * enters the matrix) and dt = DT_FROZEN nothing moves, so the matrix belongs to the
+     * positions it is checked against */
+    double *xs = malloc(3 * (size_t)np * sizeof *xs);
+    int moved = 0;
+    if (!bad && xs) {
+        memcpy(xs, s->x, 3 * (size_t)np * sizeof *xs);
+        for (int i = 0; i < np; i++)
+            if (s->type[i] == PT_FLUID)
+                s->v[3 * i] = s->v[3 * i + 1] = s->v[3 * i + 2] = 0;
+        s->par.gamma = 0;
+        mps_step(s, &sc.mo, 40 * 2.5e-4, DT_FROZEN, &st, &e);
+        moved = st.rebuilt || memcmp(xs, s->x, 3 * (size_t)np * sizeof *xs) != 0;
+    }
+    free(xs);
+    bad = bad || !xs || moved;
+    const ppe_sys *A = &s->ppe;
+    const int n = A->n, *rp = A->rowptr, *col = A->col;
+    const double *val = A->val, c = 2.0 * p->dim / (p->n0_lap * p->lambda);
+    int asym = 0, diag_bad = 0, sign_bad = 0, dom_bad = 0, rows_bad = 0, nsurf = 0, nwall = 0, strict = 0;
+    double worst_dom = 0;
+    for (int i = 0; !bad && i < np; i++) {
+        int live = s->type[i] == PT_FLUID || s->type[i] == PT_WALL;
+        int want = s->need[i] && live && !s->surf[i];
+        rows_bad += (s->row[i] >= 0) != want || (s->row[i] < 0 && s->p[i] != 0 && live);
+        nsurf += s->type[i] == PT_FLUID && s->surf[i];
+        nwall += s->type[i] == PT_WALL && s->row[i] >= 0;
+        int r = s->row[i];
+        if (r < 0)
+            continue;
+        diag_bad += col[rp[r]] != r || !(val[rp[r]] > 0);
+        double off = 0, slack = 0, terms = val[rp[r]];
+        for (int k = rp[r] + 1; k < rp[r + 1]; k++) {
+            int cc = col[k], found = 0;
+            sign_bad += !(val[k] <= 0) || cc < 0 || cc >= n || cc == r;
+            off += fabs(val[k]);
+            for (int q = rp[cc] + 1; cc >= 0 && cc < n && q < rp[cc + 1]; q++)
+                if (col[q] == r)
+                    found = 1, asym += memcmp(&val[q], &val[k], sizeof val[k]) != 0;
+            asym += !found;
+        }
+        for (int j = 0; j < np; j++) { /* the eliminated couplings, from the positions */
+            if (j == i || s->row[j] >= 0 || !(s->type[j] == PT_FLUID || s->type[j] == PT_WALL))
+                continue;
+            double d = 0;
+            for (int q = 0; q < p->dim; q++)
+                d += (s->x[3 * j + q] - s->x[3 * i + q]) * (s->x[3 * j + q] - s->x[3 * i + q]);
+            slack += c * mps_w(sqrt(d), p->re_lap);
+        }
+        double dev = fabs(val[rp[r]] - off - slack) / terms;
+        worst_dom = fmax(worst_dom, dev);
+        dom_bad += !(dev <= 4 * DBL_EPSILON * (rp[r + 1] - rp[r] + 32)); /* two sums of N terms, and the slack's */
+        strict += slack > 0;
+    }
+    TL_CHECK(!bad && n > 0 && nsurf > 0 && nwall > 0 && rows_bad == 0,
+             "PPE rows = the unknowns (fluid and walls off the surface); surface particles eliminated, P = 0",
+             "step %d (%s), %d rows, %d surface particles, %d wall rows, %d particles with the wrong row", bad, e.msg, n,
+             nsurf, nwall, rows_bad);
+    TL_CHECK(!bad && asym == 0, "PPE matrix symmetric, A_ij == A_ji bitwise (symmetric by construction)",
+             "%d entries without their bitwise transpose", asym);
+    TL_CHECK(!bad && diag_bad == 0 && sign_bad == 0, "PPE matrix: diagonal first and positive, off-diagonals <= 0",
+             "%d bad diagonals, %d bad off-diagonals", diag_bad, sign_bad);
+    TL_CHECK(!bad && dom_bad == 0 && strict > 0,
+             "PPE matrix: diag - sum |off| = the eliminated surface couplings (weakly dominant, strictly at the surface)",
+             "%d rows off, worst %.3g of the diagonal; %d strictly dominant rows", dom_bad, worst_dom, strict);
+    /* x^T A x */
+    double *x = malloc(((size_t)n + 1) * sizeof *x), *y = malloc(((size_t)n + 1) * sizeof *y), qmin = INFINITY;
+    unsigned long long seed = 0xABCDEF12345ULL;
+    for (int t = 0; !bad && x && y && t < 6; t++) {
+        for (int i = 0; i < n; i++)
+            x[i] = t == 0 ? 1.0 : tl_urand(&seed) - (t < 3 ? 0.5 : 0.0);
+        ppe_matvec(A, x, y);
+        double q = 0, xx = 0;
+        for (int i = 0; i < n; i++)
+            q += x[i] * y[i], xx += x[i] * x[i];
+        qmin = fmin(qmin, q / xx);
+    }
+    printf("# PPE on the dam break after 40 steps: %d unknowns (%d wall rows), %d surface particles, %d strictly dominant "
+           "rows; min x^T A x / x^T x = %.3g 1/m^2 over x = 1 and 5 random x\n", n, nwall, nsurf, strict, qmin);
+    TL_CHECK(!bad && qmin > 0, "PPE matrix positive definite along x = 1 and random x (what PCG needs)",
+             "min x^T A x / x^T x = %.3g", qmin);
+    free(x);
+    free(y);
+    teardown(&sc);
+}
+
 int main(void)
 {
+    operator_forms();
+    ppe_structure();
+    lattice_continuum(2);
+    lattice_continuum(3);
+    for (int k = 0; k < 3; k++) {
+        const double re[] = {2.1, 3.1, 4.0};
+        lattice_exact("cases/hydrostatic2d.spec", 2, 0.01, re[k]);
+        lattice_exact("cases/hydrostatic3d.spec", 3, 0.01, re[k]);
+    }
+    lattice_converge("cases/hydrostatic2d.spec", 2, 4.0, 3, (const double[]){0.01, 0.005, 0.0025});
+    lattice_converge("cases/hydrostatic3d.spec", 3, 4.0, 2, (const double[]){0.01, 0.005});
     const char *h2 = "cases/hydrostatic2d.spec", *h3 = "cases/hydrostatic3d.spec";
     projection_energy(h2, "sum", 3.1, 1);
     projection_energy(h2, "min", 3.1, 0);
@@ -348,13 +971,27 @@ int main(void)
      *   re_lap 2.1 / 3.1 / 4.1 l0, lattice:         0.999994 / 0.999992 / 0.999987
      *   the same, jittered by up to 0.1 l0:          0.999938 / 0.999922 / 0.999907
      * so a disordered packing loses about 1e-4 of a wave's energy per step: 30 % per period
-     * of the 0.9 m tank's deep mode (T = 1.17 s) at dt = 2.5e-4 s, more at smaller dt. */
-    double kl = wave_kept(h2, 3.1, 0), kj = wave_kept(h2, 3.1, 0.2);
+     * of the 0.9 m tank's deep mode (T = 1.17 s) at dt = 2.5e-4 s, more at smaller dt.
+     * The exact projection keeps a solenoidal field whole, so the loss is an error with no
+     * floor: only upper bounds.  On a packing jittered by +-a, eq. 5 misreads a linear field's
+     * divergence by O(a / l0) of its gradient (the moment sum_j W r r / r^2 is off by that),
+     * and the projection removes that part; its energy is (a / l0)^2 of the field's times at
+     * least one power of the resolution k l0 (two for a smooth packing; on these columns the
+     * loss falls as l0^0.75-1.5 between 10 and 2.5 mm depending on the jitter's draw, too
+     * noisy to assert an order), so, at 10 and 5 mm,
+     *   loss <= (a / l0)^2 k l0      (0.1^2 x 0.079 = 7.9e-4 at 5 mm, 1.6e-3 at 10 mm)
+     * (measured 1.1e-4 and 1.8e-4).  The band's old lower bound, loss >= 2e-5, guarded
+     * nothing but the jitter's being applied, and would fail for a better scheme. */
+    double kl = wave_kept(h2, 3.1, 0, 0.005), kj = wave_kept(h2, 3.1, 0.2, 0.005), kc = wave_kept(h2, 3.1, 0.2, 0.01);
+    const double kw = 3.14159265358979323846 / 0.2; /* the mode's wavenumber, the column 0.2 m wide */
     TL_CHECK(kl >= 1 - 2e-5, "projection of a sloshing mode on the lattice keeps all but 2e-5 of its energy per step",
              "kept %.6f", kl);
-    TL_CHECK(kj < 1 - 2e-5 && kj >= 1 - 5e-4,
-             "projection of a sloshing mode on a jittered packing loses 2e-5 to 5e-4 of its energy per step (1e-4 measured)",
-             "kept %.6f", kj);
+    char name[200];
+    snprintf(name, sizeof name, "projection of a sloshing mode on a packing jittered by 0.1 l0 loses at most (a/l0)^2 k l0 "
+             "of its energy per step: %.2e <= %.2e (5 mm), %.2e <= %.2e (10 mm)", 1 - kj, 0.01 * kw * 0.005, 1 - kc,
+             0.01 * kw * 0.01);
+    TL_CHECK(kj > 0 && kc > 0 && 1 - kj <= 0.01 * kw * 0.005 && 1 - kc <= 0.01 * kw * 0.01, name, "kept %.6f, %.6f", kj,
+             kc);
     double e0 = hydrostatic_accel_error(0), e3 = hydrostatic_accel_error(3);
     printf("# hydrostatic pressure on a jittered column: rms pressure-acceleration error %.4f m/s^2 (paper's sum form), "
            "%.4f m/s^2 (hydrostatic split at 3 l0)\n", e0, e3);
