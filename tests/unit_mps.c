@@ -720,8 +720,11 @@ static void lattice_exact(const char *path, int dim, double l0, double re_lap)
 }
 
 /* A smooth non-polynomial field: the error falls as l0^2 at fixed re / l0.  Asserted order
- * >= 1.8 between successive halvings (2 in theory; the O(l0^4) term lowers the coarse pair's
- * estimate by (k re)^2 / some tens, a few hundredths). */
+ * within 2 +- 0.2 between successive halvings (the O(l0^4) term moves the coarse pair's
+ * estimate by (k re)^2 / some tens, a few hundredths).  The upper end matters too: these
+ * operators' O((k re)^2) term does not vanish for this field, so an order above 2 means a
+ * second error of the other sign cancelling part of it, e.g. a constant factor off (a
+ * gradient 1e-3 too large reads as order 2.35 between 1 cm and 5 mm in 3-D). */
 static void lattice_converge(const char *path, int dim, double re_lap, int nl, const double *l0s)
 {
     op_err r[4];
@@ -729,7 +732,7 @@ static void lattice_converge(const char *path, int dim, double re_lap, int nl, c
         r[k] = lattice_ops(path, l0s[k], re_lap, dim == 2 ? &sin2 : &sin3, dim == 2 ? vsin2 : vsin3);
     const char *what[3] = {"eq. 6 Laplacian", "eq. 4 gradient (sum form)", "eq. 5 divergence"};
     for (int o = 0; o < 3; o++) {
-        double worst = 1e30;
+        double worst = 1e30, best = -1e30;
         int ok = 1;
         char buf[200] = "";
         for (int k = 0; k < nl; k++) {
@@ -739,13 +742,15 @@ static void lattice_converge(const char *path, int dim, double re_lap, int nl, c
             snprintf(buf + n, sizeof buf - n, " %.3g", ek);
             if (k > 0) {
                 double ep = o == 0 ? r[k - 1].lap : o == 1 ? r[k - 1].grad_sum : r[k - 1].div;
-                worst = fmin(worst, log(ep / ek) / log(l0s[k - 1] / l0s[k]));
+                double ord = log(ep / ek) / log(l0s[k - 1] / l0s[k]);
+                worst = fmin(worst, ord);
+                best = fmax(best, ord);
             }
         }
         char name[240];
-        snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: %s of a sin field converges at order %.2f >= 1.8 "
-                 "(rel. errors%s)", dim, re_lap, what[o], worst, buf);
-        TL_CHECK(ok && worst >= 1.8, name, "order %.3f", worst);
+        snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: %s of a sin field converges at order %.2f-%.2f, "
+                 "within 1.8-2.2 (rel. errors%s)", dim, re_lap, what[o], worst, best, buf);
+        TL_CHECK(ok && worst >= 1.8 && best <= 2.2, name, "orders %.3f to %.3f", worst, best);
     }
 }
 
@@ -980,18 +985,18 @@ int main(void)
      * loss falls as l0^0.75-1.5 between 10 and 2.5 mm depending on the jitter's draw, too
      * noisy to assert an order), so, at 10 and 5 mm,
      *   loss <= (a / l0)^2 k l0      (0.1^2 x 0.079 = 7.9e-4 at 5 mm, 1.6e-3 at 10 mm)
-     * (measured 1.1e-4 and 1.8e-4).  The band's old lower bound, loss >= 2e-5, guarded
+     * (measured 1.1e-4 and 1.8e-4); a gain is the same error with the other sign (an eq. 5
+     * that misreads the field more, e.g. V_j + V_i, gains 0.9 %).  The band's old lower bound, loss >= 2e-5, guarded
      * nothing but the jitter's being applied, and would fail for a better scheme. */
     double kl = wave_kept(h2, 3.1, 0, 0.005), kj = wave_kept(h2, 3.1, 0.2, 0.005), kc = wave_kept(h2, 3.1, 0.2, 0.01);
     const double kw = 3.14159265358979323846 / 0.2; /* the mode's wavenumber, the column 0.2 m wide */
-    TL_CHECK(kl >= 1 - 2e-5, "projection of a sloshing mode on the lattice keeps all but 2e-5 of its energy per step",
+    TL_CHECK(fabs(1 - kl) <= 2e-5, "projection of a sloshing mode on the lattice changes its energy by at most 2e-5 per step",
              "kept %.6f", kl);
     char name[200];
-    snprintf(name, sizeof name, "projection of a sloshing mode on a packing jittered by 0.1 l0 loses at most (a/l0)^2 k l0 "
-             "of its energy per step: %.2e <= %.2e (5 mm), %.2e <= %.2e (10 mm)", 1 - kj, 0.01 * kw * 0.005, 1 - kc,
+    snprintf(name, sizeof name, "projection of a sloshing mode on a packing jittered by 0.1 l0 changes its energy by at most "
+             "(a/l0)^2 k l0 per step: %.2e <= %.2e (5 mm), %.2e <= %.2e (10 mm)", 1 - kj, 0.01 * kw * 0.005, 1 - kc,
              0.01 * kw * 0.01);
-    TL_CHECK(kj > 0 && kc > 0 && 1 - kj <= 0.01 * kw * 0.005 && 1 - kc <= 0.01 * kw * 0.01, name, "kept %.6f, %.6f", kj,
-             kc);
+    TL_CHECK(fabs(1 - kj) <= 0.01 * kw * 0.005 && fabs(1 - kc) <= 0.01 * kw * 0.01, name, "kept %.6f, %.6f", kj, kc);
     double e0 = hydrostatic_accel_error(0), e3 = hydrostatic_accel_error(3);
     printf("# hydrostatic pressure on a jittered column: rms pressure-acceleration error %.4f m/s^2 (paper's sum form), "
            "%.4f m/s^2 (hydrostatic split at 3 l0)\n", e0, e3);
