@@ -734,7 +734,7 @@ static void lattice_converge(const char *path, int dim, double re_lap, int nl, c
     for (int o = 0; o < 3; o++) {
         double worst = 1e30, best = -1e30;
         int ok = 1;
-        char buf[200] = "";
+        char buf[96] = "";
         for (int k = 0; k < nl; k++) {
             double ek = o == 0 ? r[k].lap : o == 1 ? r[k].grad_sum : r[k].div;
             ok &= r[k].ok;
@@ -747,7 +747,7 @@ static void lattice_converge(const char *path, int dim, double re_lap, int nl, c
                 best = fmax(best, ord);
             }
         }
-        char name[240];
+        char name[512];
         snprintf(name, sizeof name, "%d-D lattice, re_lap = %g l0: %s of a sin field converges at order %.2f-%.2f, "
                  "within 1.8-2.2 (rel. errors%s)", dim, re_lap, what[o], worst, best, buf);
         TL_CHECK(ok && worst >= 1.8 && best <= 2.2, name, "orders %.3f to %.3f", worst, best);
@@ -897,7 +897,7 @@ static void ppe_structure(void)
         if (r < 0)
             continue;
         diag_bad += col[rp[r]] != r || !(val[rp[r]] > 0);
-        double off = 0, slack = 0, terms = val[rp[r]];
+        double off = 0, slack = 0, terms = fabs(val[rp[r]]);
         for (int k = rp[r] + 1; k < rp[r + 1]; k++) {
             int cc = col[k], found = 0;
             sign_bad += !(val[k] <= 0) || cc < 0 || cc >= n || cc == r;
