@@ -883,7 +883,8 @@ static void ppe_structure(void)
     free(xs);
     bad = bad || !xs || moved;
     const ppe_sys *A = &s->ppe;
-    const int n = A->n, *rp = A->rowptr, *col = A->col;
+    const int n = A->n, *col = A->col;
+    const int64_t *rp = A->rowptr;
     const double *val = A->val, c = 2.0 * p->dim / (p->n0_lap * p->lambda);
     int asym = 0, diag_bad = 0, sign_bad = 0, dom_bad = 0, rows_bad = 0, nsurf = 0, nwall = 0, strict = 0;
     double worst_dom = 0;
@@ -898,11 +899,11 @@ static void ppe_structure(void)
             continue;
         diag_bad += col[rp[r]] != r || !(val[rp[r]] > 0);
         double off = 0, slack = 0, terms = fabs(val[rp[r]]);
-        for (int k = rp[r] + 1; k < rp[r + 1]; k++) {
+        for (int64_t k = rp[r] + 1; k < rp[r + 1]; k++) {
             int cc = col[k], found = 0;
             sign_bad += !(val[k] <= 0) || cc < 0 || cc >= n || cc == r;
             off += fabs(val[k]);
-            for (int q = rp[cc] + 1; cc >= 0 && cc < n && q < rp[cc + 1]; q++)
+            for (int64_t q = rp[cc] + 1; cc >= 0 && cc < n && q < rp[cc + 1]; q++)
                 if (col[q] == r)
                     found = 1, asym += memcmp(&val[q], &val[k], sizeof val[k]) != 0;
             asym += !found;
