@@ -283,6 +283,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->coll_e = real(s, mp, "collision_restitution");
     c->shift = real(s, mp, "shifting");
     c->wall_limit = (int)real(s, mp, "wall_limit");
+    c->escape_limit = (int)real(s, mp, "escape_limit");
     c->hydro_split = real(s, mp, "hydrostatic_split");
     c->split_col = real(s, mp, "split_column");
     c->split_q_off = real(s, mp, "split_q_off");

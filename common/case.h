@@ -65,7 +65,7 @@ typedef struct mf_case {
     int adaptive, ckpt_steps, ckpt_keep;
     int dt_min_clamps;              /* adaptive steps allowed at dt_min below the CFL step */
     double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, shift, ppe_tol;
-    int grad, ppe_maxit, precond, clamp_neg, wall_limit;
+    int grad, ppe_maxit, precond, clamp_neg, wall_limit, escape_limit;
     double hydro_split;
     double split_col, split_q_off, split_q_full; /* l0, -, - */
     double shift_cap, skin;         /* l0 */

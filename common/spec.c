@@ -152,6 +152,9 @@ static const spec_keydef KEYS[] = {
  {"mps", "collision_distance", SPEC_REAL, "l0", 0, 1, "0.5", NULL, 0,
   "particle pairs closer than this are separated by an inelastic collision; 0: off"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},
+ {"mps", "escape_limit", SPEC_INT, "-", 0, 1e9, "0", NULL, SPEC_RUNTIME,
+  "particles that may leave the tank (beyond the escape box around the walls; they are then frozen and counted: "
+  "summary escaped) before the run stops with exit 1 as a numerical failure; 0: the first one stops it"},
  {"mps", "wall_limit", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "the tank walls' inner surfaces are a hard limit: a fluid particle that crosses one is put back on it and loses its velocity into the wall (counted: wall_corrections)"},
  {"mps", "shifting", SPEC_REAL, "-", 0, 1, "0", NULL, 0,

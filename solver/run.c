@@ -296,6 +296,13 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             if (!o->quiet && now() - rs.last_warn > WARN_EVERY && (rs.last_warn = now()) > 0)
                 fprintf(stderr, "mpsfem-solver: warning: %d particle%s left the tank at step %ld (t = %.6g s); %d in all\n",
                         last.escaped_now, last.escaped_now > 1 ? "s" : "", step, t, s.nescaped);
+            if (s.nescaped > c->escape_limit) { /* particles escaping: a numerical failure (README) */
+                st = MF_ERR(e, MF_ENUM,
+                            "%d particle%s left the tank by step %ld (t = %.6g s), more than mps.escape_limit = %d: the "
+                            "walls did not hold the fluid",
+                            s.nescaped, s.nescaped > 1 ? "s" : "", step, t, c->escape_limit);
+                break;
+            }
         }
         double w = now();
         if (!o->quiet && (w - last_print > (tty ? 0.5 : 10) || t >= c->t_end - eps)) {

@@ -1,7 +1,8 @@
 # test_policy.sh - the solver's safety nets are counted, reported and refused, never silent:
 # a PPE solve that ends short of mps.ppe_tol (counted and warned up to mps.ppe_fail_residual,
 # exit 1 beyond it) and an adaptive step clamped up to time.dt_min (exit 1 unless
-# time.dt_min_clamps allows it, then counted and warned); the counters survive --resume.
+# time.dt_min_clamps allows it, then counted and warned); the counters survive --resume; a
+# particle that leaves the tank stops the run (exit 1) unless mps.escape_limit allows it.
 # About 20 s on one thread.
 . tests/lib.sh
 S="$BIN/mpsfem-solver"
@@ -81,3 +82,19 @@ $S "$TMP/db6.h5" -o "$TMP/k6" --threads 1 --quiet --set time.end=0.05 2>>"$TMP/e
 n3=$(val neighbour_rebuilds "$TMP/k3") n6=$(val neighbour_rebuilds "$TMP/k6")
 [ -n "$n3" ] && [ -n "$n6" ] && [ "$n6" -lt "$n3" ] \
     && ok "mps.neighbour_skin acts: $n3 rebuilds at 0.3 l0, $n6 at 0.6 l0" || ko "mps.neighbour_skin acts" "$n3 / $n6: $(cat "$TMP/err")"
+
+# -- particles escaping are a numerical failure: the dam break at a fixed dt = 1e-3 s (ten times
+# what its flow allows) loses its first particle at step 80; mps.escape_limit lets that many
+# through, counted in the summary
+$S "$TMP/db.h5" -o "$TMP/e1" --threads 1 --quiet --set time.adaptive=no --set time.dt=1e-3 --set time.end=0.2 \
+    2>"$TMP/err"; rc=$?
+[ $rc -eq 1 ] && grep -Eq "^mpsfem-solver: error: 1 particle left the tank by step [0-9]+ \(t = [0-9.]+ s\), more than mps.escape_limit = 0: the walls did not hold the fluid$" "$TMP/err" \
+    && [ "$(val status "$TMP/e1")" = failed ] && [ "$(val escaped "$TMP/e1")" = 1 ] \
+    && ok "an escaped particle stops the run: exit 1 naming step and time, the summary says failed" \
+    || ko "an escaped particle stops the run: exit 1 naming step and time, the summary says failed" "rc $rc: $(cat "$TMP/err")"
+$S "$TMP/db.h5" -o "$TMP/e2" --threads 1 --quiet --set time.adaptive=no --set time.dt=1e-3 --set time.end=0.2 \
+    --set mps.escape_limit=100000 2>"$TMP/err"; rc=$?
+n=$(val escaped "$TMP/e2")
+[ $rc -eq 0 ] && [ "$n" -gt 1 ] && [ "$(val wall_corrections "$TMP/e2")" -gt 0 ] \
+    && ok "mps.escape_limit lets escapes through, counted (escaped = $n, wall_corrections = $(val wall_corrections "$TMP/e2"))" \
+    || ko "mps.escape_limit lets escapes through, counted" "rc $rc, escaped $n: $(cat "$TMP/err")"

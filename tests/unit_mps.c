@@ -853,7 +853,8 @@ static void operator_forms(void)
 static void ppe_structure(void)
 {
     scene sc;
-    if (setup(&sc, "cases/dambreak2d.spec", 0, NULL)) {
+    char *coarse[] = {"fluid.spacing=0.00381"}; /* 15 layers across the column: 4 times cheaper than the shipped 30 */
+    if (setup(&sc, "cases/dambreak2d.spec", 1, coarse)) {
         TL_CHECK(0, "PPE structure: set up", "no scene");
         return;
     }
@@ -969,9 +970,11 @@ int main(void)
     const char *h2 = "cases/hydrostatic2d.spec", *h3 = "cases/hydrostatic3d.spec";
     projection_energy(h2, "sum", 3.1, 1);
     projection_energy(h2, "min", 3.1, 0);
+#if !defined(__SANITIZE_ADDRESS__) /* the same code paths at other radii: 3 of the sanitizer build's 4 minutes */
     projection_energy(h2, "sum", 4.0, 0);
     projection_energy(h3, "sum", 2.1, 1);
     projection_energy(h3, "sum", 3.1, 1);
+#endif
     projection_energy(h3, "sum", 4.0, 1); /* stable here: the 3-D tank's trouble at 4.0 is elsewhere (issue 3) */
     /* measured (2-D column, l0 = 5 mm), energy kept per step:
      *   re_lap 2.1 / 3.1 / 4.1 l0, lattice:         0.999994 / 0.999992 / 0.999987
