@@ -589,6 +589,18 @@ mf_status spec_parse_file(spec *s, const char *path, mf_err *e)
 void spec_apply_set(spec *s, const char *assignment, int runtime_only)
 {
     char buf[1024];
+    /* the resolved spec stores the value on one line, where '#' starts a comment: refuse
+     * what would read back otherwise (and keep the messages one line) */
+    for (const char *c = assignment; *c; c++)
+        if (((unsigned char)*c < 0x20 && *c != '\t') || *c == 0x7f) {
+            char shown[128];
+            size_t n = 0;
+            for (const char *d = assignment; *d && n < sizeof shown - 1; d++)
+                shown[n++] = (unsigned char)*d < 0x20 || *d == 0x7f ? '?' : *d;
+            shown[n] = '\0';
+            spec_error(s, -1, "'%s': a --set assignment cannot hold a line break or other control character", shown);
+            return;
+        }
     snprintf(buf, sizeof buf, "%s", assignment);
     char *eq = strchr(buf, '=');
     if (!eq) {
@@ -597,6 +609,10 @@ void spec_apply_set(spec *s, const char *assignment, int runtime_only)
     }
     *eq = '\0';
     char *path = trim(buf), *val = trim(eq + 1);
+    if (strchr(val, '#')) {
+        spec_error(s, -1, "'%s': a --set value cannot hold '#' (it starts a comment in the stored spec)", assignment);
+        return;
+    }
     char *dot1 = strchr(path, '.');
     if (!dot1) {
         spec_error(s, -1, "'%s': expected section.key=value or section.label.key=value", assignment);
