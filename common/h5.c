@@ -199,12 +199,35 @@ mf_status h5_get_char(hid_t loc, const char *name, size_t n, signed char *data, 
     return get(loc, name, n, 0, H5T_NATIVE_SCHAR, data, e);
 }
 
+/* 1 when attribute name of obj (attr = 1) or dataset name (attr = 0) holds one fixed-length
+ * string: H5LT would write a pointer for a variable-length one, and every element of an
+ * array of strings into a buffer sized for one. */
+static int one_fixed_string(hid_t loc, const char *obj, const char *name, int attr)
+{
+    hid_t o = attr ? H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT) : H5Dopen2(loc, name, H5P_DEFAULT);
+    if (o < 0)
+        return 0;
+    hid_t t = attr ? H5Aget_type(o) : H5Dget_type(o), sp = attr ? H5Aget_space(o) : H5Dget_space(o);
+    int ok = t >= 0 && sp >= 0 && H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) == 0 &&
+             H5Sget_simple_extent_npoints(sp) == 1;
+    if (t >= 0)
+        H5Tclose(t);
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (attr)
+        H5Aclose(o);
+    else
+        H5Dclose(o);
+    return ok;
+}
+
 mf_status h5_get_string(hid_t loc, const char *name, char **text, mf_err *e)
 {
     H5T_class_t cls;
     size_t size;
     hsize_t dims[1];
-    if (H5LTfind_dataset(loc, name) <= 0 || H5LTget_dataset_info(loc, name, dims, &cls, &size) < 0 || cls != H5T_STRING)
+    if (H5LTfind_dataset(loc, name) <= 0 || H5LTget_dataset_info(loc, name, dims, &cls, &size) < 0 || cls != H5T_STRING ||
+        !one_fixed_string(loc, ".", name, 0))
         return MF_ERR(e, MF_EIO, "missing string dataset %s", name);
     *text = calloc(size + 1, 1);
     if (!*text)
@@ -274,8 +297,9 @@ mf_status h5_attr_get_string(hid_t loc, const char *obj, const char *name, char 
     hsize_t dims[4] = {0};
     H5T_class_t cls;
     size_t sz;
-    if (H5LTget_attribute_ndims(loc, obj, name, &rank) < 0 || H5LTget_attribute_info(loc, obj, name, dims, &cls, &sz) < 0 ||
-        cls != H5T_STRING)
+    if (H5LTget_attribute_ndims(loc, obj, name, &rank) < 0 || rank > 1 ||
+        H5LTget_attribute_info(loc, obj, name, dims, &cls, &sz) < 0 || cls != H5T_STRING ||
+        !one_fixed_string(loc, obj, name, 1))
         return MF_ERR(e, MF_EIO, "missing string attribute %s of %s", name, obj);
     char *buf = calloc(sz + 1, 1);
     if (!buf)
