@@ -3,6 +3,8 @@
 #include "model.h"
 
 #include <inttypes.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,10 +113,13 @@ static mf_status read_structure(hid_t grp, const char *name, model_structure *p,
     if (!st)
         st = h5_attr_get_int(g, ".", "edges", p->edge, (size_t)p->nedges, e);
     p->nvert = dim == 3 ? 4 : 2;
-    p->nnodes = dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
-    p->nelem = dim == 3 ? p->nu * p->nv : p->nu;
-    if (!st && (p->nu < 1 || p->nu > 100000 || p->nv < 0 || p->nv > 100000))
-        st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d", name, p->nu, p->nv);
+    if (!st && (p->nu < 1 || p->nu > 100000 || (dim == 3 ? p->nv < 1 || p->nv > 100000 : p->nv != 0) ||
+                (double)p->nu * (p->nv + 1) > 1e7))
+        st = MF_ERR(e, MF_EINPUT, "structure %s: implausible mesh %d x %d", name, p->nu, p->nv);
+    if (!st) {
+        p->nnodes = dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
+        p->nelem = dim == 3 ? p->nu * p->nv : p->nu;
+    }
     if (!st) {
         p->node = mf_calloc(e, (size_t)p->nnodes * 3, sizeof *p->node, "plate nodes");
         p->elem = mf_calloc(e, (size_t)p->nelem * (size_t)p->nvert, sizeof *p->elem, "plate elements");
@@ -129,7 +134,7 @@ static mf_status read_structure(hid_t grp, const char *name, model_structure *p,
 }
 
 typedef struct name_list {
-    int n;
+    int n, bad; /* bad: more than 64 structures, or a name of 64 characters or more */
     char names[64][64];
 } name_list;
 
@@ -138,9 +143,59 @@ static herr_t collect(hid_t g, const char *name, const H5L_info_t *info, void *d
     (void)g;
     (void)info;
     name_list *l = data;
-    if (l->n < 64)
+    if (l->n < 64 && strlen(name) < 64)
         snprintf(l->names[l->n++], 64, "%s", name);
+    else
+        l->bad = 1;
     return 0;
+}
+
+static int finite3(const double *v)
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+/* The checks the readers of a model rely on: finite geometry, type codes and their counts,
+ * structure indices, axes and element node indices in range. */
+static mf_status validate(const mf_model *m, const char *path, mf_err *e)
+{
+    if (!(isfinite(m->l0) && m->l0 > 0) || !finite3(m->tank) || !finite3(m->tank_eff) || !finite3(m->origin) ||
+        !isfinite(m->wall_height))
+        return MF_ERR(e, MF_EINPUT, "%s: implausible geometry (spacing %g m)", path, m->l0);
+    int count[3] = {0, 0, 0};
+    for (int i = 0; i < m->np; i++) {
+        if (!finite3(&m->x[3 * i]) || m->type[i] < PT_FLUID || m->type[i] > PT_DUMMY || m->sid[i] < -1 ||
+            m->sid[i] >= m->nstruct)
+            return MF_ERR(e, MF_EINPUT, "%s: particle %d is corrupt (type %d, structure %d of %d)", path, i, m->type[i],
+                          m->sid[i], m->nstruct);
+        count[m->type[i]]++;
+    }
+    if (count[0] != m->nfluid || count[1] != m->nwall || count[2] != m->ndummy)
+        return MF_ERR(e, MF_EINPUT, "%s: %d fluid, %d wall, %d dummy particles, the header says %d, %d, %d", path,
+                      count[0], count[1], count[2], m->nfluid, m->nwall, m->ndummy);
+    for (int s = 0; s < m->nstruct; s++) {
+        const model_structure *p = &m->st[s];
+        int axes_ok = p->axis >= 0 && p->axis < m->dim && p->uaxis >= 0 && p->uaxis < m->dim && p->uaxis != p->axis &&
+                      (m->dim == 2 ? p->vaxis == -1
+                                   : p->vaxis >= 0 && p->vaxis < 3 && p->vaxis != p->axis && p->vaxis != p->uaxis);
+        double v[] = {p->lu, p->lv, p->thickness, p->E, p->poisson, p->density, p->a1, p->a2, p->element_size,
+                      p->load_pressure, p->origin[0], p->origin[1], p->origin[2]};
+        int finite = 1;
+        for (size_t k = 0; k < sizeof v / sizeof *v; k++)
+            finite &= isfinite(v[k]) != 0;
+        if (!axes_ok || !finite || (p->kind != 0 && p->kind != 1) || (p->initial != 0 && p->initial != 1) ||
+            (p->normal_sign != 1 && p->normal_sign != -1) || !(p->lu > 0) || (m->dim == 3 && !(p->lv > 0)))
+            return MF_ERR(e, MF_EINPUT, "%s: structure %s is corrupt (kind %d, axes %d %d %d, size %g x %g m)", path,
+                          p->name, p->kind, p->axis, p->uaxis, p->vaxis, p->lu, p->lv);
+        for (int k = 0; k < p->nnodes; k++)
+            if (!finite3(&p->node[3 * k]))
+                return MF_ERR(e, MF_EINPUT, "%s: structure %s: node %d is not finite", path, p->name, k);
+        for (int k = 0; k < p->nelem * p->nvert; k++)
+            if (p->elem[k] < 0 || p->elem[k] >= p->nnodes)
+                return MF_ERR(e, MF_EINPUT, "%s: structure %s: element %d names node %d of %d", path, p->name,
+                              k / p->nvert, p->elem[k], p->nnodes);
+    }
+    return MF_OK;
 }
 
 static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
@@ -166,9 +221,14 @@ static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
     MF_CHECK(e, h5_attr_get_int(f, ".", "ndummy", &m->ndummy, 1, e));
     MF_CHECK(e, h5_get_string(f, "spec", &m->spec_text, e));
     m->hash = spec_hash(m->spec_text);
-    m->np = m->nfluid + m->nwall + m->ndummy;
-    if (m->dim < 2 || m->dim > 3 || m->np < 0)
-        return MF_ERR(e, MF_EINPUT, "%s: implausible header (dim %d, %d particles)", path, m->dim, m->np);
+    /* a particle takes at least 29 bytes of the file: counts beyond that are not allocated */
+    hsize_t fsize = 0;
+    long long np = (long long)m->nfluid + m->nwall + m->ndummy;
+    if (m->dim < 2 || m->dim > 3 || m->nfluid < 0 || m->nwall < 0 || m->ndummy < 0 || np > INT_MAX ||
+        H5Fget_filesize(f, &fsize) < 0 || (double)np * 29 > (double)fsize)
+        return MF_ERR(e, MF_EINPUT, "%s: implausible header (dim %d, %d + %d + %d particles in %llu bytes)", path, m->dim,
+                      m->nfluid, m->nwall, m->ndummy, (unsigned long long)fsize);
+    m->np = (int)np;
     m->x = mf_calloc(e, (size_t)m->np * 3, sizeof *m->x, "positions");
     m->type = mf_calloc(e, (size_t)m->np, sizeof *m->type, "types");
     m->sid = mf_calloc(e, (size_t)m->np, sizeof *m->sid, "structure ids");
@@ -189,6 +249,10 @@ static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
         return MF_ERR(e, MF_EIO, "%s: missing group /structures", path);
     name_list names = {0};
     H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, NULL, collect, &names);
+    if (names.bad) {
+        H5Gclose(g);
+        return MF_ERR(e, MF_EINPUT, "%s: more than 64 structures, or a structure name of 64 characters or more", path);
+    }
     m->nstruct = names.n;
     m->st = calloc((size_t)names.n + 1, sizeof *m->st);
     if (!m->st) {
@@ -205,6 +269,7 @@ static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
     }
     H5Gclose(g);
     MF_CHECK(e, st);
+    MF_CHECK(e, validate(m, path, e));
     return MF_OK;
 }
 
