@@ -10,7 +10,8 @@
 #                      $(BUILD)/fuzz/corpus-<target>, crashes land in $(BUILD)/fuzz/crashes/<target>/
 #   make fuzz FUZZ_TARGETS=model FUZZ_SECONDS=60     one harness
 #   make fuzz-seeds    regenerate the generated seed corpora (model, ckpt: --make-seeds; h5bytes:
-#                      tests/fuzz/make_h5_seeds.sh from bin/)
+#                      tests/fuzz/make_h5_seeds.sh from bin/) and fuzz_model's hand-made
+#                      regression inputs (--make-regress)
 #
 # Needs the Debian packages clang (clang-14) and libclang-rt-14-dev (libFuzzer and the
 # sanitizer runtimes).  Without them `make` is unaffected; these targets fail with a message.
@@ -70,6 +71,7 @@ fuzz-seeds: fuzz-build $(PROGS)
 	@for t in model ckpt; do \
 	    rm -rf tests/fuzz/corpus/$$t && mkdir -p tests/fuzz/corpus/$$t && \
 	    $(FUZZ_DIR)/fuzz_$$t --make-seeds tests/fuzz/corpus/$$t || exit 1; done
+	@$(FUZZ_DIR)/fuzz_model --make-regress tests/fuzz/regress/model
 	@rm -rf tests/fuzz/corpus/h5bytes && sh tests/fuzz/make_h5_seeds.sh tests/fuzz/corpus/h5bytes
 
 -include $(shell find $(FUZZ_DIR)/obj -name '*.d' 2>/dev/null)

@@ -143,7 +143,7 @@ static void hex_attr(fz_h5 *h, hid_t f, const char *name, unsigned long long v)
     fz_h5_attr_string(h, f, name, buf);
 }
 
-static const char *build(fz *c, gen *g, fz_h5 *h)
+static const char *build(gen *g, fz_h5 *h)
 {
     hid_t f = fz_h5_create();
     if (f < 0)
@@ -170,12 +170,10 @@ static const char *build(fz *c, gen *g, fz_h5 *h)
                 fz_h5_attr_double(h, gs, FIELDS[k].name, (const double *)p, 1);
             } else if (FIELDS[k].kind == 'i') {
                 fz_h5_attr_int(h, gs, FIELDS[k].name, (const int *)p, 1);
-            } else if (fz_u8(c) % FZ_NOPS == 0) { /* long long: valid, or missing */
+            } else if (fz_h5_op(h, FIELDS[k].name) == FZ_OP_VALID) { /* long long: valid, or missing */
                 long long v;
                 memcpy(&v, p, sizeof v);
                 H5LTset_attribute_long_long(gs, ".", FIELDS[k].name, &v, 1);
-            } else {
-                h->spoilt++;
             }
         }
         fz_h5_attr_int(h, gs, "nescaped", &g->nescaped, 1);
@@ -201,15 +199,13 @@ static const char *build(fz *c, gen *g, fz_h5 *h)
         fz_h5_dataset(h, gr, "time", H5T_NATIVE_DOUBLE, 8, (size_t)g->nsamples, 0, g->time, 1);
         if (g->nprobe) {
             fz_h5_dataset(h, gr, "values", H5T_NATIVE_DOUBLE, 8, (size_t)g->nsamples, (size_t)g->nprobe, g->val, 1);
-        } else if (fz_u8(c) % FZ_NOPS == 0) { /* [nsamples][0], as ckpt_write makes it */
+        } else if (fz_h5_op(h, "values") == FZ_OP_VALID) { /* [nsamples][0], as ckpt_write makes it */
             hsize_t dims[2] = {(hsize_t)g->nsamples, 0};
             hid_t sp = H5Screate_simple(2, dims, NULL);
             hid_t ds = H5Dcreate2(gr, "values", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
             if (ds >= 0)
                 H5Dclose(ds);
             H5Sclose(sp);
-        } else {
-            h->spoilt++;
         }
         fz_h5_group_close(gr);
     }
@@ -253,10 +249,10 @@ static void check_ckpt(const ckpt_data *d, const gen *g, int strict)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz c = {data, size, 0};
-    fz_h5 h = {&c, 0};
+    fz_h5 h = {.c = &c};
     static gen g;
     make_gen(&c, &g);
-    const char *path = build(&c, &g, &h);
+    const char *path = build(&g, &h);
     if (!path)
         return 0;
     FZ_ASSERT(fz_h5_open_ids() == 0, "the harness left %ld HDF5 identifiers open", fz_h5_open_ids());
@@ -278,6 +274,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     return 0;
 }
 
+/* `fuzz_ckpt --make-seeds DIR`: valid checkpoints of several sizes (all ops 0). */
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     if (*argc < 3 || strcmp((*argv)[1], "--make-seeds"))
@@ -287,11 +284,19 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
         {0, 6, 2, 2, 0, 2, 5, 0}, /* a hostile type code under a valid hash */
     };
     for (size_t k = 0; k < sizeof heads / sizeof *heads; k++) {
-        uint8_t buf[400] = {0};
+        uint8_t buf[1024] = {0};
         memcpy(buf, heads[k], sizeof heads[k]);
+        /* as long as the decode reads: a one-byte mutation lands on an op byte or a size */
+        static gen g;
+        fz c = {buf, sizeof buf, 0};
+        fz_h5 h = {.c = &c};
+        make_gen(&c, &g);
+        const char *path = build(&g, &h);
+        if (path)
+            unlink(path);
         char name[32];
         snprintf(name, sizeof name, "seed%02zu", k);
-        if (fz_write_file((*argv)[2], name, buf, sizeof buf)) {
+        if (fz_write_file((*argv)[2], name, buf, c.i)) {
             fprintf(stderr, "cannot write %s/%s\n", (*argv)[2], name);
             exit(3);
         }

@@ -175,10 +175,9 @@ static const char *build(fz *c, gen *g, fz_h5 *h)
     static const char *dnames[] = {"lu", "lv", "thickness", "youngs_modulus", "poisson", "density", "rayleigh_a1",
                                    "rayleigh_a2", "element_size", "load_pressure"};
     for (int s = 0; g2 >= 0 && s < g->nstruct; s++) {
-        unsigned nop = fz_u8(c) % 8;
+        unsigned nop = fz_h5_op(h, "structure name");
         if (nop) { /* odd names: long (63, 64, 100 characters sharing a prefix), spaces, dots */
             static const char *odd[] = {"a b", ".", "s0", "x.y", "0"};
-            h->spoilt++;
             if (nop <= 3) {
                 size_t len = nop == 1 ? 63 : nop == 2 ? 64 : 100;
                 memset(g->st[s].name, 'n', len);
@@ -236,7 +235,7 @@ static void check_same(const mf_model *m, const gen *g)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz c = {data, size, 0};
-    fz_h5 h = {&c, 0};
+    fz_h5 h = {.c = &c};
     static gen g;
     make_gen(&c, &g);
     const char *path = build(&c, &g, &h);
@@ -263,25 +262,105 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     return 0;
 }
 
-/* --make-seeds DIR: valid models of several shapes (all ops 0), padded with zero op bytes so
- * that a one-byte mutation reaches every attribute and dataset directly. */
-int LLVMFuzzerInitialize(int *argc, char ***argv)
+/* Decode buf with tracing on (fills h->trace); returns the bytes the decode consumed. */
+static size_t traced(const uint8_t *buf, size_t n, fz_h5 *h)
 {
-    if (*argc < 3 || strcmp((*argv)[1], "--make-seeds"))
-        return 0;
+    static fz c;
+    static gen g;
+    c = (fz){buf, n, 0};
+    static fz_trace t;
+    t.n = 0;
+    *h = (fz_h5){.c = &c, .trace = &t};
+    make_gen(&c, &g);
+    const char *path = build(&c, &g, h);
+    if (path)
+        unlink(path);
+    return c.i;
+}
+
+static void put(const char *dir, const char *name, const uint8_t *buf, size_t n)
+{
+    if (fz_write_file(dir, name, buf, n)) {
+        fprintf(stderr, "cannot write %s/%s\n", dir, name);
+        exit(3);
+    }
+}
+
+/* Valid models of several shapes (all ops 0), exactly as long as the decode reads, so that
+ * a one-byte mutation lands on an op byte or a size. */
+static void make_seeds(const char *dir)
+{
     static const uint8_t heads[][16] = {
         {0, 4, 2, 2, 0},       {0, 8, 4, 4, 2, 0, 2},  {1, 6, 3, 3, 1, 0, 1, 2}, {1, 2, 8, 8, 3, 0, 0, 1, 2, 0, 1, 1},
-        {0, 0, 0, 0, 1, 0, 2}, {0, 3, 0, 0, 0},        {1, 0, 4, 4, 2, 0, 2, 2, 0, 0}, {2, 4, 2, 2, 0, 0},
+        {0, 0, 0, 0, 1, 0, 2}, {0, 3, 0, 0, 0},        {1, 0, 4, 4, 2, 0, 2, 2, 0, 0}, {0, 4, 2, 2, 1, 0, 2},
     };
     for (size_t k = 0; k < sizeof heads / sizeof *heads; k++) {
-        uint8_t buf[400] = {0};
+        uint8_t buf[1024] = {0};
+        static fz_h5 h;
         memcpy(buf, heads[k], sizeof heads[k]);
+        size_t n = traced(buf, sizeof buf, &h);
         char name[32];
         snprintf(name, sizeof name, "seed%02zu", k);
-        if (fz_write_file((*argv)[2], name, buf, sizeof buf)) {
-            fprintf(stderr, "cannot write %s/%s\n", (*argv)[2], name);
-            exit(3);
-        }
+        put(dir, name, buf, n);
     }
+}
+
+/* Inputs that break one check of model_read each (made from the encoding, not found by
+ * fuzzing; each fails against the reader before the fix of validate() in model.c). */
+typedef struct mod {
+    const char *item;
+    int nth;
+    uint8_t bytes[4]; /* op and its payload, written at the item's op byte */
+} mod;
+static const struct {
+    const char *file;
+    uint8_t head[8];
+    mod m[2];
+} REGRESS[] = {
+    {"elements-node-int-max", {0, 4, 2, 2, 1, 0, 2}, {{"elements", 0, {FZ_OP_VALUE, 1, 7}}}},
+    {"elements-node-negative", {1, 4, 2, 2, 1, 0, 1, 1}, {{"elements", 0, {FZ_OP_VALUE, 3, 1}}}},
+    {"sid-int-max", {0, 4, 2, 2, 1, 0, 0}, {{"structure", 0, {FZ_OP_VALUE, 5, 7}}}},
+    {"sid-in-range-of-none", {0, 4, 2, 2, 0, 0}, {{"structure", 0, {FZ_OP_VALUE, 6, 2}}}},
+    {"type-code-7", {0, 4, 2, 2, 0, 0}, {{"type", 0, {FZ_OP_VALUE, 0, 7}}}},
+    {"type-counts-differ", {0, 4, 2, 2, 0, 0}, {{"type", 0, {FZ_OP_VALUE, 0, 1}}}},
+    {"position-nan", {0, 4, 2, 2, 0, 0}, {{"position", 0, {FZ_OP_VALUE, 4, 250}}}},
+    {"spacing-zero", {0, 4, 2, 2, 0, 0}, {{"spacing", 0, {FZ_OP_VALUE, 0, 0}}}},
+    {"axis-int-max", {0, 4, 2, 2, 1, 0, 0}, {{"axis", 0, {FZ_OP_VALUE, 0, 7}}}},
+    {"vaxis-in-2d", {0, 4, 2, 2, 1, 0, 0}, {{"vaxis", 0, {FZ_OP_VALUE, 0, 2}}}},
+    {"nv-in-2d", {0, 4, 2, 2, 1, 0, 1}, {{"nv", 0, {FZ_OP_VALUE, 0, 4}}}},
+    {"mesh-size-overflow", {1, 4, 2, 2, 1, 0, 0, 0}, {{"nu", 0, {FZ_OP_VALUE, 0, 14}}, {"nv", 0, {FZ_OP_VALUE, 0, 14}}}},
+    {"np-int-overflow", {0, 4, 2, 2, 0, 0}, {{"nfluid", 0, {FZ_OP_VALUE, 0, 7}}}},
+    {"lu-zero", {0, 4, 2, 2, 1, 0, 0}, {{"lu", 0, {FZ_OP_VALUE, 0, 0}}}},
+    {"normal-sign-zero", {0, 4, 2, 2, 1, 0, 0}, {{"normal_sign", 0, {FZ_OP_VALUE, 0, 0}}}},
+};
+
+static void make_regress(const char *dir)
+{
+    for (size_t k = 0; k < sizeof REGRESS / sizeof *REGRESS; k++) {
+        uint8_t buf[1024] = {0};
+        static fz_h5 h;
+        memcpy(buf, REGRESS[k].head, sizeof REGRESS[k].head);
+        for (int j = 0; j < 2 && REGRESS[k].m[j].item; j++) {
+            traced(buf, sizeof buf, &h); /* positions move once a payload is in */
+            size_t at = fz_trace_pos(&h, REGRESS[k].m[j].item, REGRESS[k].m[j].nth);
+            memmove(buf + at + 3, buf + at + 1, sizeof buf - at - 3);
+            memcpy(buf + at, REGRESS[k].m[j].bytes, 3);
+        }
+        size_t n = traced(buf, sizeof buf, &h);
+        put(dir, REGRESS[k].file, buf, n);
+    }
+}
+
+/* `fuzz_model --make-seeds DIR`, `fuzz_model --make-regress DIR` (make fuzz-seeds). */
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    if (*argc < 3)
+        return 0;
+    if (!strcmp((*argv)[1], "--make-seeds"))
+        make_seeds((*argv)[2]);
+    else if (!strcmp((*argv)[1], "--make-regress"))
+        make_regress((*argv)[2]);
+    else
+        return 0;
     exit(0);
 }

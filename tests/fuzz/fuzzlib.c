@@ -197,8 +197,14 @@ long fz_h5_open_ids(void)
     return (long)H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
 }
 
-static unsigned op(fz_h5 *h)
+unsigned fz_h5_op(fz_h5 *h, const char *name)
 {
+    fz_trace *t = h->trace;
+    if (t && t->n < FZ_TRACE_MAX) {
+        t->e[t->n].pos = h->c->i;
+        snprintf(t->e[t->n].name, sizeof t->e[t->n].name, "%s", name);
+        t->n++;
+    }
     unsigned o = fz_u8(h->c) % FZ_NOPS;
     h->spoilt += o != FZ_OP_VALID;
     return o;
@@ -206,7 +212,7 @@ static unsigned op(fz_h5 *h)
 
 hid_t fz_h5_group(fz_h5 *h, hid_t loc, const char *name)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     if (o == FZ_OP_MISSING)
         return -1;
     if (o == FZ_OP_TYPE || o == FZ_OP_STRING) { /* a dataset where the group should be */
@@ -283,7 +289,7 @@ static size_t hostile_count(fz *c, size_t n)
 
 void fz_h5_attr_int(fz_h5 *h, hid_t loc, const char *name, const int *v, size_t n)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     int buf[8] = {0};
     double dbl[8];
     size_t cnt = n < 8 ? n : 8;
@@ -321,7 +327,7 @@ void fz_h5_attr_int(fz_h5 *h, hid_t loc, const char *name, const int *v, size_t 
 
 void fz_h5_attr_double(fz_h5 *h, hid_t loc, const char *name, const double *v, size_t n)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     double buf[8] = {0};
     int ints[8];
     size_t cnt = n < 8 ? n : 8;
@@ -357,7 +363,7 @@ void fz_h5_attr_double(fz_h5 *h, hid_t loc, const char *name, const double *v, s
 
 void fz_h5_attr_string(fz_h5 *h, hid_t loc, const char *name, const char *v)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     char text[1300];
     size_t len;
     switch (o) {
@@ -443,7 +449,7 @@ static void put_ds(hid_t loc, const char *name, hid_t type, int rank, const hsiz
 void fz_h5_dataset(fz_h5 *h, hid_t loc, const char *name, hid_t type, size_t esize, size_t n, size_t m,
                    const void *data, int chunked_f32)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     if (!data && o != FZ_OP_MISSING)
         o = FZ_OP_VALID; /* rows without data: only present or absent */
     size_t w = m ? m : 1, total = n * w;
@@ -518,7 +524,7 @@ void fz_h5_dataset(fz_h5 *h, hid_t loc, const char *name, hid_t type, size_t esi
 
 void fz_h5_string_dataset(fz_h5 *h, hid_t loc, const char *name, const char *text)
 {
-    unsigned o = op(h);
+    unsigned o = fz_h5_op(h, name);
     switch (o) {
     case FZ_OP_MISSING: return;
     case FZ_OP_VALUE:
@@ -601,4 +607,13 @@ const char *__asan_default_options(void);
 const char *__asan_default_options(void)
 {
     return "max_allocation_size_mb=256:allocator_may_return_null=0:detect_leaks=1";
+}
+
+size_t fz_trace_pos(const fz_h5 *h, const char *name, int nth)
+{
+    for (int k = 0; h->trace && k < h->trace->n; k++)
+        if (!strcmp(h->trace->e[k].name, name) && nth-- == 0)
+            return h->trace->e[k].pos;
+    fprintf(stderr, "fuzz: no item '%s' in the input encoding\n", name);
+    exit(2);
 }

@@ -64,10 +64,25 @@ enum {
 };
 
 /* Count the ops that spoilt something: a file with none must be read back successfully. */
+#define FZ_TRACE_MAX 512
+typedef struct fz_trace { /* where each item's op byte lies (--make-seeds, --make-regress) */
+    int n;
+    struct {
+        size_t pos;
+        char name[64];
+    } e[FZ_TRACE_MAX];
+} fz_trace;
+
 typedef struct fz_h5 {
     fz *c;
     int spoilt;
+    fz_trace *trace; /* NULL: not traced */
 } fz_h5;
+
+/* Read the op byte of item name (0 valid, else counted in h->spoilt), traced. */
+unsigned fz_h5_op(fz_h5 *h, const char *name);
+/* Offset of the op byte of the nth item called name in a traced decode (exits if none). */
+size_t fz_trace_pos(const fz_h5 *h, const char *name, int nth);
 
 /* Start / finish the in-memory file.  fz_h5_image() closes fid, writes the image to a file
  * named after tag (unique per process) and returns its path (static buffer), NULL on

@@ -47,8 +47,7 @@ for t in "$@"; do
     else
         crash=$(sed -n 's/.*Test unit written to //p' "$log" | tail -n 1)
         echo "FAIL fuzz_$t: ${bad:-exit code $rc}${crash:+; input $crash}; log $log"
-        grep -E '^    #[0-9]+ .* (in|/work)' "$log" | grep -v -E 'libFuzzer|fuzzer::|libc|_start|__sanitizer|__asan|__interceptor' |
-            head -n 4 | sed 's/^/# /'
+        grep -E '^ *#[0-9]+ .*\.c:[0-9]+' "$log" | head -n 4 | sed 's/^ */# /'
         status=1
     fi
 done
