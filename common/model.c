@@ -166,8 +166,8 @@ static mf_status validate(const mf_model *m, const char *path, mf_err *e)
     for (int i = 0; i < m->np; i++) {
         if (!finite3(&m->x[3 * i]) || m->type[i] < PT_FLUID || m->type[i] > PT_DUMMY || m->sid[i] < -1 ||
             m->sid[i] >= m->nstruct)
-            return MF_ERR(e, MF_EINPUT, "%s: particle %d is corrupt (type %d, structure %d of %d)", path, i, m->type[i],
-                          m->sid[i], m->nstruct);
+            return MF_ERR(e, MF_EINPUT, "%s: particle %d is corrupt (position %g %g %g m, type %d, structure %d of %d)",
+                          path, i, m->x[3 * i], m->x[3 * i + 1], m->x[3 * i + 2], m->type[i], m->sid[i], m->nstruct);
         count[m->type[i]]++;
     }
     if (count[0] != m->nfluid || count[1] != m->nwall || count[2] != m->ndummy)
@@ -224,8 +224,8 @@ static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
     /* a particle takes at least 29 bytes of the file: counts beyond that are not allocated */
     hsize_t fsize = 0;
     long long np = (long long)m->nfluid + m->nwall + m->ndummy;
-    if (m->dim < 2 || m->dim > 3 || m->nfluid < 0 || m->nwall < 0 || m->ndummy < 0 || np > INT_MAX ||
-        H5Fget_filesize(f, &fsize) < 0 || (double)np * 29 > (double)fsize)
+    if (H5Fget_filesize(f, &fsize) < 0 || m->dim < 2 || m->dim > 3 || m->nfluid < 0 || m->nwall < 0 ||
+        m->ndummy < 0 || np > INT_MAX || (double)np * 29 > (double)fsize)
         return MF_ERR(e, MF_EINPUT, "%s: implausible header (dim %d, %d + %d + %d particles in %llu bytes)", path, m->dim,
                       m->nfluid, m->nwall, m->ndummy, (unsigned long long)fsize);
     m->np = (int)np;
