@@ -113,9 +113,19 @@ static mf_status read_structure(hid_t grp, const char *name, model_structure *p,
     if (!st)
         st = h5_attr_get_int(g, ".", "edges", p->edge, (size_t)p->nedges, e);
     p->nvert = dim == 3 ? 4 : 2;
+    /* the mesh's nodes (24 bytes) and elements (4 per vertex) must fit in the file */
+    hsize_t fsize = 0;
+    hid_t fid = H5Iget_file_id(g);
+    if (fid >= 0) {
+        H5Fget_filesize(fid, &fsize);
+        H5Fclose(fid);
+    }
+    double nn = dim == 3 ? ((double)p->nu + 1) * ((double)p->nv + 1) : (double)p->nu + 1;
+    double ne = dim == 3 ? (double)p->nu * p->nv : p->nu;
     if (!st && (p->nu < 1 || p->nu > 100000 || (dim == 3 ? p->nv < 1 || p->nv > 100000 : p->nv != 0) ||
-                (double)p->nu * (p->nv + 1) > 1e7))
-        st = MF_ERR(e, MF_EINPUT, "structure %s: implausible mesh %d x %d", name, p->nu, p->nv);
+                nn * 24 + ne * p->nvert * 4 > (double)fsize))
+        st = MF_ERR(e, MF_EINPUT, "structure %s: implausible mesh %d x %d (file of %llu bytes)", name, p->nu, p->nv,
+                    (unsigned long long)fsize);
     if (!st) {
         p->nnodes = dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
         p->nelem = dim == 3 ? p->nu * p->nv : p->nu;
@@ -221,7 +231,8 @@ static mf_status read_body(hid_t f, mf_model *m, const char *path, mf_err *e)
     MF_CHECK(e, h5_attr_get_int(f, ".", "ndummy", &m->ndummy, 1, e));
     MF_CHECK(e, h5_get_string(f, "spec", &m->spec_text, e));
     m->hash = spec_hash(m->spec_text);
-    /* a particle takes at least 29 bytes of the file: counts beyond that are not allocated */
+    /* a particle takes at least 29 bytes of the file (position 24, type 1, structure 4, stored
+     * uncompressed): counts beyond that are refused before anything is allocated */
     hsize_t fsize = 0;
     long long np = (long long)m->nfluid + m->nwall + m->ndummy;
     if (H5Fget_filesize(f, &fsize) < 0 || m->dim < 2 || m->dim > 3 || m->nfluid < 0 || m->nwall < 0 ||
