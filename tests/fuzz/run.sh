@@ -6,6 +6,8 @@
 #       SECONDS of fuzzing from a fixed seed; new inputs go to a scratch folder emptied first.
 #   sh tests/fuzz/run.sh long SECONDS TARGET...    what `make fuzz` runs: random seed, the corpus
 #       grows in $FUZZ_DIR/corpus-T (kept between runs; the committed corpus is only read).
+#   sh tests/fuzz/run.sh replay 0 TARGET...        only replay corpus and regression inputs
+#       (fuzz_h5bytes in the smoke run: its mutants also find libhdf5's own crashes).
 #
 # A crash, leak, sanitizer report, timeout or out-of-memory is a FAIL naming the input that
 # libFuzzer saved in $FUZZ_DIR/crashes/T/ (reproduce: $FUZZ_DIR/fuzz_T FILE).  The full log
@@ -23,7 +25,7 @@ for t in "$@"; do
         continue
     fi
     mkdir -p "$art" tests/fuzz/regress/"$t"
-    if [ "$mode" = smoke ]; then
+    if [ "$mode" = smoke ] || [ "$mode" = replay ]; then
         work=$FUZZ_DIR/smoke-$t
         rm -rf "$work"
         seed=-seed=1
@@ -35,7 +37,9 @@ for t in "$@"; do
     dict=
     [ -f tests/fuzz/"$t".dict ] && dict=-dict=tests/fuzz/$t.dict
     # -rss_limit_mb: the harnesses read files of a few kB; fuzzlib.c also caps one allocation at 256 MiB
-    "$bin" $seed $dict -max_total_time="$secs" -timeout=20 -rss_limit_mb=1536 -print_final_stats=1 \
+    budget=-max_total_time=$secs
+    [ "$mode" = replay ] && budget=-runs=0
+    "$bin" $seed $dict $budget -timeout=20 -rss_limit_mb=1536 -print_final_stats=1 \
         -artifact_prefix="$art" "$work" tests/fuzz/corpus/"$t" tests/fuzz/regress/"$t" >"$log" 2>&1
     rc=$?
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
@@ -43,7 +47,11 @@ for t in "$@"; do
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | sed 's/cov: //')
     bad=$(grep -E 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|invariant broken' "$log" | head -n 1)
     if [ "$rc" -eq 0 ] && [ -z "$bad" ]; then
-        echo "PASS fuzz_$t: ${runs:-?} inputs in ${secs} s (${rate:-?}/s), coverage ${cov:-?} edges"
+        if [ "$mode" = replay ]; then
+            echo "PASS fuzz_$t: replayed $(ls tests/fuzz/corpus/"$t" tests/fuzz/regress/"$t" | grep -cv -e '^$' -e ':$') inputs, coverage ${cov:-?} edges"
+        else
+            echo "PASS fuzz_$t: ${runs:-?} inputs in ${secs} s (${rate:-?}/s), coverage ${cov:-?} edges"
+        fi
     else
         crash=$(sed -n 's/.*Test unit written to //p' "$log" | tail -n 1)
         echo "FAIL fuzz_$t: ${bad:-exit code $rc}${crash:+; input $crash}; log $log"
