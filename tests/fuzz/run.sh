@@ -40,8 +40,12 @@ for t in "$@"; do
     budget=-max_total_time=$secs
     [ "$mode" = replay ] && budget=-runs=0
     "$bin" $seed $dict $budget -timeout=20 -rss_limit_mb=1536 -print_final_stats=1 \
-        -artifact_prefix="$art" "$work" tests/fuzz/corpus/"$t" tests/fuzz/regress/"$t" >"$log" 2>&1
+        -artifact_prefix="$art" "$work" tests/fuzz/corpus/"$t" tests/fuzz/regress/"$t" >"$log" 2>&1 &
+    pid=$!
+    wait "$pid"
     rc=$?
+    # the file a crashed harness left for its reader (fuzzlib.c names them by process id)
+    rm -f /dev/shm/mpsfem-fuzz-*-"$pid".h5 "${TMPDIR:-/tmp}"/mpsfem-fuzz-*-"$pid".h5
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log")
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | sed 's/cov: //')
