@@ -87,4 +87,6 @@ docs: $(BIN)/mpsfem-pre
 clean:
 	rm -rf build bin
 
+include tests/fuzz/fuzz.mk
+
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
