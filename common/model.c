@@ -6,6 +6,7 @@
 
 #include <hdf5_hl.h>
 #include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,15 @@
 
 #define MODEL_MAX_PARTICLES 1000000000 /* beyond this a count is damage, not a model */
 #define MODEL_MAX_STRUCTURES 64
+
+/* The fuzz build of tests/fuzz/fuzz_model.c (libFuzzer's convention) writes files through the raw
+ * HDF5 API to reach the checks below the seal and the hashes: there, and only there, the seal
+ * and the hashes are not checked.  Every other check is the product's. */
+#if defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+#define MODEL_VERIFY 0
+#else
+#define MODEL_VERIFY 1
+#endif
 #define MODEL_MAX_MESH 100000          /* elements along one side of a plate */
 
 /* ---- identity and record hashes ------------------------------------------------------- */
@@ -221,8 +231,12 @@ static mf_status read_structure(reader *r, hid_t grp, const char *name, model_st
         st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d or axes %d, %d, %d", name, p->nu, p->nv, p->axis,
                     p->uaxis, p->vaxis);
     p->nvert = dim == 3 ? 4 : 2;
-    p->nnodes = dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1; /* below 1e10: fits after the bounds above */
-    p->nelem = dim == 3 ? p->nu * p->nv : p->nu;
+    /* node and element arrays index as int: refuse a mesh whose [nnodes][3] would not (found by
+     * fuzz_model: 100001 x 100001 overflowed) */
+    if (!st && (dim == 3 ? ((double)p->nu + 1) * ((double)p->nv + 1) : (double)p->nu + 1) * 4 > (double)INT_MAX)
+        st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d", name, p->nu, p->nv);
+    p->nnodes = st ? 0 : dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
+    p->nelem = st ? 0 : dim == 3 ? p->nu * p->nv : p->nu;
     char full[160];
     void *buf;
     if (!st) {
@@ -240,7 +254,7 @@ static mf_status read_structure(reader *r, hid_t grp, const char *name, model_st
 }
 
 typedef struct name_list {
-    int n;
+    int n, toolong; /* toolong: a name of 64 characters or more (it would be truncated) */
     char names[MODEL_MAX_STRUCTURES + 1][64];
 } name_list;
 
@@ -249,6 +263,7 @@ static herr_t collect(hid_t g, const char *name, const H5L_info_t *info, void *d
     (void)g;
     (void)info;
     name_list *l = data;
+    l->toolong |= strlen(name) >= 64;
     if (l->n <= MODEL_MAX_STRUCTURES)
         snprintf(l->names[l->n], 64, "%s", name);
     l->n++;
@@ -257,8 +272,15 @@ static herr_t collect(hid_t g, const char *name, const H5L_info_t *info, void *d
 
 /* What the solver indexes with stored values, checked after the hashes (so that a file built
  * by another tool, with matching hashes, still never makes the solver index out of range). */
+static int finite3(const double *v)
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 static mf_status check_ranges(const mf_model *m, mf_err *e)
 {
+    if (!finite3(m->tank) || !finite3(m->tank_eff) || !finite3(m->origin) || !isfinite(m->wall_height))
+        return MF_ERR(e, MF_EIO, "implausible geometry (tank %g x %g x %g m)", m->tank[0], m->tank[1], m->tank[2]);
     int count[3] = {0, 0, 0};
     for (int p = 0; p < m->np; p++) {
         if (m->type[p] < PT_FLUID || m->type[p] > PT_DUMMY)
@@ -275,6 +297,19 @@ static mf_status check_ranges(const mf_model *m, mf_err *e)
                       count[1], count[2], m->nfluid, m->nwall, m->ndummy);
     for (int s = 0; s < m->nstruct; s++) {
         const model_structure *p = &m->st[s];
+        int axes_ok = p->uaxis != p->axis && (m->dim == 2 ? p->vaxis == -1 : p->vaxis != p->axis && p->vaxis != p->uaxis);
+        double v[] = {p->lu, p->lv, p->thickness, p->E, p->poisson, p->density, p->a1, p->a2, p->element_size,
+                      p->load_pressure, p->origin[0], p->origin[1], p->origin[2]};
+        int finite = 1;
+        for (size_t k = 0; k < sizeof v / sizeof *v; k++)
+            finite &= isfinite(v[k]) != 0;
+        if (!axes_ok || !finite || (p->kind != 0 && p->kind != 1) || (p->initial != 0 && p->initial != 1) ||
+            !(p->lu > 0) || (m->dim == 3 && !(p->lv > 0)))
+            return MF_ERR(e, MF_EIO, "structure %s is corrupt (kind %d, initial %d, axes %d %d %d, size %g x %g m)",
+                          p->name, p->kind, p->initial, p->axis, p->uaxis, p->vaxis, p->lu, p->lv);
+        for (int k = 0; k < p->nnodes; k++)
+            if (!finite3(&p->node[3 * k]))
+                return MF_ERR(e, MF_EIO, "structure %s: node %d is not finite", p->name, k);
         for (int k = 0; k < p->nelem * p->nvert; k++)
             if (p->elem[k] < 0 || p->elem[k] >= p->nnodes)
                 return MF_ERR(e, MF_EIO, "structure %s: element node %d outside 0..%d", p->name, p->elem[k], p->nnodes - 1);
@@ -318,8 +353,11 @@ static mf_status read_body(reader *r, mf_model *m, const char *path)
     MF_CHECK(e, h5_attr_get_int(f, ".", "nfluid", &m->nfluid, 1, e));
     MF_CHECK(e, h5_attr_get_int(f, ".", "nwall", &m->nwall, 1, e));
     MF_CHECK(e, h5_attr_get_int(f, ".", "ndummy", &m->ndummy, 1, e));
-    MF_CHECK(e, h5_attr_get_hex(f, "model_hash", &want_id, e));
-    MF_CHECK(e, h5_attr_get_hex(f, "record_hash", &want_rec, e));
+    want_id = want_rec = 0;
+    if (MODEL_VERIFY) {
+        MF_CHECK(e, h5_attr_get_hex(f, "model_hash", &want_id, e));
+        MF_CHECK(e, h5_attr_get_hex(f, "record_hash", &want_rec, e));
+    }
     long long np = (long long)m->nfluid + m->nwall + m->ndummy;
     if (m->dim < 2 || m->dim > 3 || m->nfluid < 0 || m->nwall < 0 || m->ndummy < 0 || np > MODEL_MAX_PARTICLES ||
         !(m->l0 > 0) || !isfinite(m->l0))
@@ -347,6 +385,8 @@ static mf_status read_body(reader *r, mf_model *m, const char *path)
     mf_status st = MF_OK;
     if (H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, NULL, collect, names) < 0)
         st = MF_ERR(e, MF_EIO, "cannot list /structures");
+    else if (names->toolong)
+        st = MF_ERR(e, MF_EIO, "/structures holds a name of 64 characters or more");
     else if (names->n > MODEL_MAX_STRUCTURES)
         st = MF_ERR(e, MF_EIO, "/structures holds %d groups, at most %d expected", names->n, MODEL_MAX_STRUCTURES);
     m->nstruct = st ? 0 : names->n;
@@ -382,7 +422,9 @@ static mf_status read_body(reader *r, mf_model *m, const char *path)
         MF_CHECK(e, st);
     }
     m->hash = model_identity(m);
-    unsigned long long got = record_hash(m, m->hash, version);
+    unsigned long long got = MODEL_VERIFY ? record_hash(m, m->hash, version) : want_rec;
+    if (!MODEL_VERIFY)
+        want_id = m->hash;
     if (got != want_rec) {
         r->checksum = 1;
         return MF_ERR(e, MF_EIO, "record hash: stored %016llx, computed %016llx", want_rec, got);
@@ -401,7 +443,14 @@ mf_status model_read(mf_model *m, const char *path, mf_err *e)
     h5_quiet();
     int bad_seal;
     reader r = {.f = -1, .checksum = 0, .e = e};
-    mf_status st = h5_open_sealed(path, &r.f, &bad_seal, e);
+    mf_status st;
+    if (MODEL_VERIFY) {
+        st = h5_open_sealed(path, &r.f, &bad_seal, e);
+    } else {
+        bad_seal = 0;
+        r.f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+        st = r.f < 0 ? MF_ERR(e, MF_EIO, "cannot open %s", path) : MF_OK;
+    }
     if (st == MF_EIO || st == MF_ENOMEM) /* "cannot read PATH: reason" */
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
     if (st && bad_seal == 2)
