@@ -10,7 +10,7 @@
 set -eu
 BUILD_PKGS="libhdf5-dev libsuitesparse-dev pkg-config"
 TOOLS_PKGS="hdf5-tools gnuplot-nox"
-TEST_PKGS="python3-vtk9 python3-h5py python3-numpy clang-14 libclang-rt-14-dev"
+TEST_PKGS="python3-vtk9 python3-h5py python3-numpy clang libclang-rt-14-dev"
 want="" hard=0
 for set in "$@"; do
     case $set in
