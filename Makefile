@@ -33,6 +33,7 @@ PROGS = $(BIN)/mpsfem-pre $(BIN)/mpsfem-solver $(BIN)/mpsfem-post
 
 .PHONY: all deps deps-test test unit sanitize demo bench verify docs clean
 .DELETE_ON_ERROR:
+.SECONDARY: # keep the unit tests' objects (intermediates of build/tests/%), so a second make rebuilds nothing
 
 all: $(PROGS)
 

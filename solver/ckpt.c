@@ -377,14 +377,14 @@ mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const c
              .need = s->need, .pid = s->id, .sid = s->sid, .time = pr->time, .val = pr->val, .spec = spec_text};
     hid_t f;
     h5_quiet();
-    MF_CHECK(e, h5_create_tmp(path, tmp, sizeof tmp, &f, e)); /* in memory until h5_commit */
+    MF_CHECK(e, h5_create_tmp(path, tmp, sizeof tmp, &f, e)); /* in memory until h5_commit_sealed */
     if (write_body(f, &r, e)) {
         h5_abandon(f, tmp);
         char msg[MF_ERR_MSG];
         snprintf(msg, sizeof msg, "%s", e->msg);
         return MF_ERR(e, MF_ENOMEM, "cannot build checkpoint %s: %s", path, msg);
     }
-    MF_CHECK(e, h5_commit(f, tmp, path, e));
+    MF_CHECK(e, h5_commit_sealed(f, tmp, path, e));
     prune(rundir, keep < 1 ? 1 : keep);
     return MF_OK;
 }
@@ -501,8 +501,20 @@ mf_status ckpt_read(const char *path, ckpt_data *d, mf_err *e)
     memset(d, 0, sizeof *d);
     hid_t f;
     h5_quiet();
+#if defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION) /* fuzz_ckpt.c writes unsealed files (fuzz_model.c too) */
     if (h5_open_ro(path, &f, e))
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
+#else
+    int bad_seal;
+    mf_status so = h5_open_sealed(path, &f, &bad_seal, e);
+    if (so == MF_EINPUT) { /* damaged bytes never reach HDF5's parser: unusable, the previous one is tried */
+        char msg[MF_ERR_MSG];
+        snprintf(msg, sizeof msg, "%s", e->msg);
+        return MF_ERR(e, MF_EIO, "%s: %s seal (%s): corrupt", path, bad_seal == 2 ? "no" : "a wrong", msg);
+    }
+    if (so)
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+#endif
     mf_status st = read_body(f, d, e);
     if (H5Fclose(f) < 0 && !st)
         st = MF_ERR(e, MF_EIO, "cannot close %s", path);

@@ -15,7 +15,11 @@
  * renamed to ckpt_NNNNNNNNN.h5.corrupt (kept for inspection, never counted or pruned).
  *
  * HDF5 schema "mpsfem-checkpoint", version CKPT_SCHEMA_VERSION (3; 2 added wall_fixed and last_wall_fixed,
- *                     3 dt_clamped and ppe_relres_max):
+ *                     3 dt_clamped and ppe_relres_max, and the seal):
+ *   the first H5_SEAL_SIZE bytes: a user block with the file's length and a hash of every byte
+ *                     after it (common/h5.h), checked before HDF5 parses anything, as the model's
+ *                     (HDF5 1.10 reads out of bounds on some damaged metadata: tests/fuzz/
+ *                     known-libhdf5/); h5dump, h5diff and h5py read the file as usual
  *   /                 attributes: schema, schema_version, mpsfem_version, case (name),
  *                     model (absolute path of the model file), model_hash (hex, mf_model.hash),
  *                     spec_hash (hex, ckpt_spec_hash of the run's resolved spec),
@@ -110,7 +114,7 @@ void ckpt_clear(const char *rundir);
 /* Delete the temporary files of checkpoint writes that were killed (on --resume). */
 void ckpt_clear_tmp(const char *rundir);
 
-/* Read and verify one checkpoint (schema, shapes, Fletcher32, record hash).  MF_EIO when
+/* Read and verify one checkpoint (seal, schema, shapes, Fletcher32, record hash).  MF_EIO when
  * truncated or corrupt, MF_EINPUT when it is not an mpsfem checkpoint of this schema
  * version.  On failure d is released. */
 mf_status ckpt_read(const char *path, ckpt_data *d, mf_err *e);

@@ -49,23 +49,25 @@
 #    a wall's inner surface in any snapshot.
 #  - 3-D: tests/test_fluid3d.sh.
 # Martin & Moyce's tables are read from tests/data/martin_moyce_1952.csv (a copy of
-# ../shared/refdata/, so that a clone alone runs the test).
+# ../shared/refdata/, so that a clone alone runs the test).  One thread: tests/run.sh runs the
+# 3-D checks on the other core meanwhile (results are bitwise the same with 2 threads:
+# tests/test_determinism.sh).
 cd "$(dirname "$0")/.." && . tests/lib.sh
 PY=/usr/bin/python3
 C=tests/fluid_check.py
 
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/h.h5" -q
-$BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/h" --threads 2 --quiet --set time.snapshot_interval=0.02 2>"$TMP/err" \
+$BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/h" --threads 1 --quiet --set time.snapshot_interval=0.02 2>"$TMP/err" \
     || ko "hydrostatic run" "$(cat "$TMP/err")"
 $PY $C hydro "$TMP/h" 0.15 0.2 1.0 0.03 3 || ko "hydrostatic check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/h" 0 0.2 0 0.0025 0 || ko "hydrostatic containment check" "fluid_check.py exit $?"
 
 $BIN/mpsfem-pre cases/dambreak2d.spec -o "$TMP/d.h5" -q
-$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 2 --quiet --set time.end=0.2 --set time.snapshot_interval=0.005 \
+$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d" --threads 1 --quiet --set time.end=0.2 --set time.snapshot_interval=0.005 \
     2>"$TMP/err" || ko "dam-break run" "$(cat "$TMP/err")"
 $PY $C dambreak "$TMP/d" 0.05715 0 0.05 0.04 || ko "dam-break check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/d" 0 0.3192 0 0.001 0 || ko "dam-break containment check" "fluid_check.py exit $?"
-$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 2 --quiet --set time.end=0.002 --set time.adaptive=no \
+$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 1 --quiet --set time.end=0.002 --set time.adaptive=no \
     --set time.snapshot_interval=0.001 2>"$TMP/err" || ko "dam-break release run" "$(cat "$TMP/err")"
 $PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_check.py exit $?"
 
@@ -74,6 +76,6 @@ $PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_
 # periods.  The case runs with the hydrostatic split and shifting (its header); `make verify`
 # runs the paper's scheme beside it.
 $BIN/mpsfem-pre cases/slosh2d_deep.spec -o "$TMP/sd.h5" -q
-$BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 2 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
+$BIN/mpsfem-solver "$TMP/sd.h5" -o "$TMP/sd" --threads 1 --quiet 2>"$TMP/err" || ko "deep sloshing run" "$(cat "$TMP/err")"
 $PY $C slosh "$TMP/sd" 0.03 0 2.4 || ko "sloshing check" "fluid_check.py exit $?"
 $PY $C contained "$TMP/sd" 0 0.90085 0 0.0059 0 || ko "sloshing containment check" "fluid_check.py exit $?"

@@ -55,28 +55,8 @@ echo "# 60 damaged models: $refused refused, $harmless harmless (unused bytes), 
     ko "60 damaged models: each refused with one clear line, or run on the original's data" "$bad bad:$notes"
 
 # ---- each check on its own.  Behind the seal (which any change breaks) the Fletcher32 and
-# record-hash checks are reached by resealing an edited copy: reseal.py recomputes the seal
-# as h5_commit_sealed writes it (common/h5.c).
-cat >"$TMP/reseal.py" <<'EOF'
-import sys
-M = (1 << 64) - 1
-def mix(h, b):  # h5_hash_mix
-    n = len(b)
-    for i in range(8):
-        h = ((h ^ ((n >> (8 * i)) & 0xff)) * 0x100000001b3) & M
-    k = 0
-    while n - k >= 8:
-        h = ((h ^ int.from_bytes(b[k:k + 8], 'little')) * 0x100000001b3) & M
-        h ^= h >> 29
-        k += 8
-    for c in b[k:]:
-        h = ((h ^ c) * 0x100000001b3) & M
-    return h
-f = sys.argv[1]
-body = open(f, 'rb').read()[512:]
-seal = ('mpsfem-seal 1\nbytes %d\nhash %016x\n' % (len(body), mix(0xcbf29ce484222325, body))).encode()
-open(f, 'wb').write(seal + bytes(512 - len(seal)) + body)
-EOF
+# record-hash checks are reached by resealing an edited copy: tests/reseal.py recomputes the
+# seal as h5_commit_sealed writes it (common/h5.c).
 refuse() { # name model pattern: exit 2, one line matching pattern (grep -E)
     solve "$2" "$TMP/x"
     if [ $rc -eq 2 ] && [ "$(wc -l <"$TMP/x.err")" -eq 1 ] && grep -Eq "$3" "$TMP/x.err"; then ok "$1"; else
@@ -87,11 +67,11 @@ edit() { # out python-statements (f is the h5py File of a copy of the model), th
     cp "$M" "$1" && $PY -c "import h5py, numpy as np
 f = h5py.File('$1', 'r+')
 $2
-f.close()" && $PY "$TMP/reseal.py" "$1" && return 0
+f.close()" && $PY tests/reseal.py "$1" && return 0
     ko "edit $1" "h5py failed"
     return 1
 }
-cp "$M" "$TMP/rs.h5" && $PY "$TMP/reseal.py" "$TMP/rs.h5" && cmp -s "$M" "$TMP/rs.h5" &&
+cp "$M" "$TMP/rs.h5" && $PY tests/reseal.py "$TMP/rs.h5" && cmp -s "$M" "$TMP/rs.h5" &&
     ok "reseal.py reproduces mpsfem-pre's seal byte for byte" || ko "reseal.py reproduces mpsfem-pre's seal" "differs"
 # the seal: a value changed through HDF5, not resealed
 cp "$M" "$TMP/ns.h5" && $PY -c "import h5py; f = h5py.File('$TMP/ns.h5', 'r+'); f['particles/position'][5, 0] += 1e-3; f.close()"
@@ -102,7 +82,7 @@ off=$($PY -c "import h5py; f = h5py.File('$M', 'r'); print(512 + f['particles/po
 cp "$M" "$TMP/fl.h5"
 $PY -c "
 b = bytearray(open('$TMP/fl.h5', 'rb').read()); b[$off + 100] ^= 0x10; open('$TMP/fl.h5', 'wb').write(b)" &&
-    $PY "$TMP/reseal.py" "$TMP/fl.h5"
+    $PY tests/reseal.py "$TMP/fl.h5"
 refuse "a byte of /particles/position changed, resealed: Fletcher32, named (exit 2)" "$TMP/fl.h5" \
     "error: model file $TMP/fl.h5 fails its checksum \(dataset /particles/position\): rebuild it with mpsfem-pre$"
 edit "$TMP/rw.h5" "f['particles/position'][5, 0] += 1e-3" &&

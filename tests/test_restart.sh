@@ -191,7 +191,8 @@ for how in truncated spec q1 q2 q3; do
 done
 [ $caught -ge 1 ] && ok "byte flips in the particle data caught ($caught of 3)" || ko "byte flips in the particle data caught" "none of 3"
 
-# ---- implausible counts in the newest checkpoint (np, nsamples set huge with h5py): checked
+# ---- implausible counts in the newest checkpoint (np, nsamples set huge with h5py, the seal
+# recomputed so that the counts are what is wrong: tests/reseal.py): checked
 # against the datasets' extents before anything is allocated, so the checkpoint is reported
 # by name and renamed *.corrupt, and the previous one used (before: a 21 GB allocation, and on
 # its failure no fallback at all; now such a failure skips to the previous one too)
@@ -199,7 +200,8 @@ for attr in np nsamples; do
     d="$TMP/n_$attr"
     rm -rf "$d" && cp -r "$p" "$d"
     /usr/bin/python3 -c "import h5py, numpy
-f = h5py.File('$d/ckpt/$new', 'r+'); f.attrs['$attr'] = numpy.array([900000000], dtype='i4'); f.close()" ||
+f = h5py.File('$d/ckpt/$new', 'r+'); f.attrs['$attr'] = numpy.array([900000000], dtype='i4'); f.close()" &&
+        /usr/bin/python3 tests/reseal.py "$d/ckpt/$new" ||
         { ko "huge $attr: set with h5py" "failed"; continue; }
     # under a 4 GB address-space limit, so that an allocation from the count would fail here
     prlimit --as=4000000000 $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.rerr" ||

@@ -25,6 +25,10 @@
  * (type codes 0..3, ids a permutation of 0..np-1, finite positions, dim 2 or 3; see the
  * report in tests/fuzz/README.md); they are off in the smoke test.
  * `fuzz_ckpt --make-seeds DIR` writes the seed corpus. */
+/* the product reads checkpoints through a seal over all their bytes (ckpt.h), which files written
+ * through the raw HDF5 API do not carry: this harness reads them unsealed, the seal itself is
+ * tested by tests/test_restart.sh's damaged checkpoints and fuzz_h5bytes */
+#define FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION 1
 #include "../../solver/ckpt.c"
 
 #include <math.h>
