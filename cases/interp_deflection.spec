@@ -1,4 +1,4 @@
-# The paper's deflection-interpolation check (method.md section 3): nodal deflections
+# The paper's deflection-interpolation check (docs/method.md section 3): nodal deflections
 # D(x, y) = -0.01 f(x) f(y) sin(20 pi t), f(x) = 8x - 16x^2, f(y) = 1 - (2500/9) y^2, are
 # interpolated to the wall particles by eq. 22; the particle at the plate centre must follow
 # -0.01 sin(20 pi t) (l0 = 0.007 m, 0.01 m elements).

@@ -1,4 +1,4 @@
-# The paper's force-interpolation check (method.md section 3): a linear pressure
+# The paper's force-interpolation check (docs/method.md section 3): a linear pressure
 # P(x) = 10000 - 20000 x Pa (x the height on the wall) is put on the wall particles of the
 # elastic left wall (l0 = 0.007 m) and interpolated to the plate nodes (0.01 m elements) by
 # eq. 21.  The node at the bottom centre must get 1.0 N (the paper reports 0.996 N).

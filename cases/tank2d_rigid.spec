@@ -1,5 +1,5 @@
 # Rigid 2-D tank under forced roll.
-# 2-D counterpart of the paper's tank (Zhang & Wan 2018, Ocean Engineering 152; method.md
+# 2-D counterpart of the paper's tank (Zhang & Wan 2018, Ocean Engineering 152; docs/method.md
 # section 4): 0.9 m x 0.508 m, depth 0.093 m, the same 4 deg roll at T = 1.6312 s.  In 2-D an
 # elastic wall is a clamped-clamped Euler-Bernoulli beam standing for a unit-width strip of the
 # plate (bending stiffness per width D = E t^3 / (12 (1 - nu^2)), mass per length rho_s t).

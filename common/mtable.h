@@ -1,4 +1,4 @@
-/* mtable.h - the table-motion CSV (method.md section 4, [motion] type = table).
+/* mtable.h - the table-motion CSV (docs/method.md section 4, [motion] type = table).
  *
  * Format: a header line (t,x,y,z,rx,ry,rz), then one row per time: seven comma-separated
  * numbers, t in s strictly increasing, the translation x, y, z in m, the angles rx, ry, rz in

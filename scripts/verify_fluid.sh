@@ -3,11 +3,11 @@
 #  - the paper's own scheme (no hydrostatic split, no shifting) on the deep sloshing tank, at
 #    dt 2.5e-4 s (at the case's 5e-4 s it loses the tank after 1.3 s): reported;
 #  - the shallow slosh2d after its 1 deg roll pulse: a 2 mm wave (0.2 l0), below what the
-#    particles resolve (its period moves by +-6 % with any small change, "Session 4"): run for
+#    particles resolve (its period moves by +-6 % with any small change, cases/README.md): run for
 #    containment, its period reported.
-# (Until session 7 it also asserted the dam-break front within 10 % of Martin & Moyce, which
-# the front misses by up to 17 %; an independent solution of the same ideal problem misses it
-# by as much, so `make test` now asserts the front against that solution.)
+# The dam-break front is not asserted against Martin & Moyce here: it leads them by up to 17 %,
+# as does an independent solution of the same ideal problem (up to 20 %), so `make test`
+# asserts the front against that solution.
 # Exits 1 when any check printed a FAIL line (or crashed), 0 otherwise.
 cd "$(dirname "$0")/.." && . tests/lib.sh
 PY=/usr/bin/python3

@@ -1,4 +1,4 @@
-/* motion.h - prescribed rigid motion of the tank (method.md section 4).
+/* motion.h - prescribed rigid motion of the tank (docs/method.md section 4).
  *
  * The pose maps a tank-frame point X to the earth frame: x = R(t) (X - a) + a + d(t), a the
  * axis point.  Roll: R = rotation about z by theta(t) = alpha(t) theta0 sin(2 pi t / T),

@@ -1,5 +1,5 @@
 /* mps.c - MPS operators and the semi-implicit time step.  See mps.h; equations are those of
- * ../shared/method.md section 1 (paper eqs. 4-10). */
+ * docs/method.md section 1 (paper eqs. 4-10). */
 #include "mps.h"
 
 #include <math.h>

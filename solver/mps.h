@@ -1,4 +1,4 @@
-/* mps.h - the MPS particle system and one time step (method.md section 1).
+/* mps.h - the MPS particle system and one time step (docs/method.md section 1).
  *
  * The fluid is computed in the earth frame; wall and dummy particles ride on the tank, their
  * tank-frame positions X0 mapped by the motion's pose every step.  One step:
@@ -98,7 +98,7 @@ typedef struct mps_sys {
     mps_split split;
 } mps_sys;
 
-/* Kernel of Zhang, Wan & Hino (2014), method.md section 1: W = re / (0.85 r + 0.15 re) - 1. */
+/* Kernel of Zhang, Wan & Hino (2014), docs/method.md section 1: W = re / (0.85 r + 0.15 re) - 1. */
 static inline double mps_w(double r, double re)
 {
     return r < re ? re / (0.85 * r + 0.15 * re) - 1.0 : 0.0;

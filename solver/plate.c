@@ -9,7 +9,7 @@
  * are tensor products of 1-D Hermite integrals, so the kernels are short (plate_elem.c).
  * The price, 4 instead of 3 dofs per node, is immaterial at 600 elements.
  *
- * Method: method.md section 2 (Newmark eqs. 13-20 of Chen, Zhang & Wan 2019, with the load
+ * Method: docs/method.md section 2 (Newmark eqs. 13-20 of Chen, Zhang & Wan 2019, with the load
  * at t + dt).  Keff is constant for a linear plate and factored once (cholmod_analyze +
  * cholmod_factorize); each step is two sparse products and one cholmod_solve2 with reused
  * workspace.  Constrained dofs are eliminated: the matrices and the state live on the free
@@ -41,7 +41,7 @@ struct plate {
     int nnodes, ndof, nfree;
     int *fmap;                /* [ndof] index of each dof among the free dofs, -1 if constrained */
     double Ke[256], Me[256], Pe[64]; /* element stiffness, mass, load matrices (beams: 4x4, 4x2) */
-    double a0, a1, a2, a3, a4, a5, a6, a7; /* Newmark constants, method.md section 2 */
+    double a0, a1, a2, a3, a4, a5, a6, a7; /* Newmark constants, docs/method.md section 2 */
     double *y, *v, *a;        /* [nfree] displacement, velocity, acceleration */
     double *F;                /* [ndof] load workspace */
     cholmod_common c;

@@ -4,7 +4,7 @@
  * each time step hands it the fluid load (nodal forces and/or nodal pressures from the
  * coupling), advances it by plate_step and reads back deflection and velocity.
  *
- * Model (method.md section 2): M y'' + C y' + K y = F(t), C = a1 M + a2 K (Rayleigh),
+ * Model (docs/method.md section 2): M y'' + C y' + K y = F(t), C = a1 M + a2 K (Rayleigh),
  * small deflection w along the wall's initial normal.  3-D walls are Kirchhoff plates of
  * 16-dof Bogner-Fox-Schmit rectangles, 2-D walls Euler-Bernoulli beams (a unit-width strip
  * of a plate, D = E t^3 / (12 (1 - nu^2))).  Newmark average acceleration (beta = 1/4,

@@ -1,5 +1,5 @@
 /* ppe.h - the pressure Poisson system: a sparse symmetric positive-definite matrix in CSR
- * form and its preconditioned conjugate-gradient solve (method.md section 1, step 2).
+ * form and its preconditioned conjugate-gradient solve (docs/method.md section 1, step 2).
  *
  * Reductions (dot products) are summed in fixed blocks of PPE_BLOCK rows and the block sums
  * added in order, so results are bitwise the same for any thread count.

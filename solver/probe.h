@@ -1,12 +1,12 @@
-/* probe.h - sensor estimators, evaluated in the tank frame (method.md section 4).
+/* probe.h - sensor estimators, evaluated in the tank frame (docs/method.md section 4).
  *
  * pressure: kernel-weighted mean P = sum_j W(r_j, R) P_j / sum_j W(r_j, R) over the fluid
  *           particles within the probe radius R of the probe point (gauge pressure: the free
  *           surface is at P = 0); 0 when no fluid particle is within R (a dry sensor).  P_j is
  *           the pressure the momentum equation acted with (mps_acting_pressure): under
  *           mps.clamp_negative a negative PPE pressure exerts no force, and the paper's 3-D
- *           tank has them down to -40 kPa at a receding waterline (cases/README.md, "Session
- *           6"); the snapshots keep the PPE's own values.  Wall particles are left out: their
+ *           tank has them down to -40 kPa at a receding waterline (cases/README.md, "The period
+ *           check on the mode's own shape..."); the snapshots keep the PPE's own values.  Wall particles are left out: their
  *           PPE pressures near a waterline are not a fluid pressure (a dry sensor would read
  *           them).
  * wave:     free-surface elevation above the floor at the probe's (x, z): the highest fluid

@@ -97,7 +97,7 @@ def hydro(run, H, L, t0, tol_l2, k_w):
         < k_w l0 / H and their mean (the load they add up to) within k_w l0 / 2H.  These are the
         pressures eq. 21 turns into the loads on an elastic wall.  A wall particle's PPE row is
         one-sided (nothing solved beyond it: dummies carry no pressure), an error of first order
-        in l0 / H; measured (session 8): 2-D at 30 layers L2 7.8 %, mean +4.1 % (l0 / H = 3.3 %),
+        in l0 / H; measured: 2-D at 30 layers L2 7.8 %, mean +4.1 % (l0 / H = 3.3 %),
         3-D at 10 layers L2 13.5 %, mean +7.1 % (l0 / H = 10 %), with an odd-even alternation of
         about +-10 % along the side walls.
     Reported: the particle-level pressure error (time-averaged per particle), the floor force
@@ -209,7 +209,7 @@ def l0(x, ty):
     return _l0["v"]
 
 
-MM_CSV = sys.path[0] + "/data/martin_moyce_1952.csv"  # a copy of ../shared/refdata/martin_moyce_1952.csv
+MM_CSV = sys.path[0] + "/data/martin_moyce_1952.csv"  # Martin & Moyce (1952), Tables 2 and 6
 OF_CSV = sys.path[0] + "/data/dambreak_interfoam.csv"  # scripts/ref_dambreak_openfoam.sh
 
 

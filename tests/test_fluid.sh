@@ -15,7 +15,7 @@
 #    pressures eq. 21 turns into wall loads, time-averaged per particle against rho g (h - y)
 #    at their own height: relative L2 error < 3 l0 / h, their mean within 1.5 l0 / h (5 % here;
 #    first order in l0 / h: tests/fluid_check.py hydro says why; measured L2 7.8 %, mean +4.1 %).
-#    (The floor force on the column was checked against its weight until session 8: with the
+#    (The floor force on the column was checked against its weight before: with the
 #    sum-form gradient the fluid-fluid terms cancel, so for a column at rest that is close to
 #    an identity.  It is still reported.)
 #  - dam break, residual column height at the back wall (Martin & Moyce's Table 6) within 5 %:
@@ -29,7 +29,7 @@
 #    (l0 / 2a = 1.7 % of a: 1.5 % of Z at the first row), and the 30-layer front trails the
 #    60-layer one by up to 2 %.  Against Table 2 itself the front leads by up to 17 %, as
 #    does the independent solution (up to 20 %): that is the experiment's departure from an
-#    instant release (cases/README.md, "Session 7"), reported row by row.
+#    instant release (cases/README.md, "The dam break's release against an exact solution"), reported row by row.
 #  - dam break, its first 2 ms (20 steps of 1e-4 s) against the exact incompressible field of
 #    a column released from rest (a Fourier series; tests/fluid_check.py release_exact): the
 #    acting pressure within 3 % (relative L2) and the fluid's mean horizontal velocity within
@@ -48,8 +48,7 @@
 #    acts, cannot show it), none escaped; and no fluid particle more than half a spacing beyond
 #    a wall's inner surface in any snapshot.
 #  - 3-D: tests/test_fluid3d.sh.
-# Martin & Moyce's tables are read from tests/data/martin_moyce_1952.csv (a copy of
-# ../shared/refdata/, so that a clone alone runs the test).  One thread: tests/run.sh runs the
+# Martin & Moyce's tables are read from tests/data/martin_moyce_1952.csv.  One thread: tests/run.sh runs the
 # 3-D checks on the other core meanwhile (results are bitwise the same with 2 threads:
 # tests/test_determinism.sh).
 cd "$(dirname "$0")/.." && . tests/lib.sh

@@ -22,19 +22,6 @@ run() { # rundir model sets...
     d=$1 m=$2; shift 2
     $S "$m" -o "$d" --threads 1 --quiet "$@" 2>"$d.err" || { ko "run $d" "$(cat "$d.err")"; return 1; }
 }
-differ() { # dirA dirB: snapshots, probes.h5, summary (but for wall time)
-    a=$(cd "$1/snap" && ls); b=$(cd "$2/snap" && ls)
-    [ "$a" = "$b" ] || { echo "snapshot lists differ: [$a] [$b]"; return 0; }
-    for f in "$1"/snap/*.h5 "$1/probes.h5"; do
-        h5diff -q "$f" "$2/${f#$1/}" >/dev/null 2>&1 || { echo "differs: ${f#$1/}"; return 0; }
-    done
-    strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s) ' "$1/summary.txt"; }
-    [ "$(strip "$1")" = "$(strip "$2")" ] || { echo "summary differs"; return 0; }
-    return 1
-}
-same() { # name dirA dirB
-    why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
-}
 
 run "$TMP/ref" "$M" $RUN
 run "$TMP/part" "$M" $RUN --set time.end=0.12

@@ -18,21 +18,6 @@ resume() { # rundir sets...  (must succeed)
     d=$1; shift
     $S --resume "$d" --threads 1 --quiet "$@" 2>"$d.rerr" || { ko "resume $d" "$(cat "$d.rerr")"; return 1; }
 }
-# same dirA dirB: every snapshot and probes.h5 equal (no gaps, no extra files), summaries equal
-# but for wall time
-differ() {
-    a=$(cd "$1/snap" && ls); b=$(cd "$2/snap" && ls)
-    [ "$a" = "$b" ] || { echo "snapshot lists differ: [$a] [$b]"; return 0; }
-    for f in "$1"/snap/*.h5 "$1/probes.h5"; do
-        h5diff -q "$f" "$2/${f#$1/}" >/dev/null 2>&1 || { echo "differs: ${f#$1/}"; return 0; }
-    done
-    strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s) ' "$1/summary.txt"; }
-    [ "$(strip "$1")" = "$(strip "$2")" ] || { echo "summary differs: $(strip "$1" | diff - "$2/summary.txt" | tr '\n' ' ')"; return 0; }
-    return 1
-}
-same() { # name dirA dirB
-    why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
-}
 # clean name rundir: the run held its fluid by itself: no wall-limit correction (a fluid particle
 # put back inside a wall), none escaped.  A restart test on a run that leaks would compare
 # trajectories the walls' hard limit has rewritten.

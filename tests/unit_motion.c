@@ -1,6 +1,6 @@
 /* unit_motion.c - the tank's prescribed motion (solver/motion.c) against closed forms computed
  * here, independently of motion.c's own formulas:
- *   - roll (method.md section 4, the paper's law as motion.h states it):
+ *   - roll (docs/method.md section 4, the paper's law as motion.h states it):
  *     theta(t) = alpha(t) theta0 sin(2 pi t / T), alpha = 0.5 (1 + tanh(2 pi t / T - pi)) for
  *     t < T, 1 after; a tank point X is at x = R(theta) (X - a) + a and moves at
  *     v = theta'(t) ez x (x - a), theta' differentiated by hand;
@@ -90,7 +90,7 @@ static void roll(void)
     motion m = {0};
     m.type = MOTION_ROLL;
     m.ramp = RAMP_TANH;
-    m.a[0] = 0.45, m.a[1] = 0, m.a[2] = 0; /* method.md section 4: the floor centre */
+    m.a[0] = 0.45, m.a[1] = 0, m.a[2] = 0; /* docs/method.md section 4: the floor centre */
     m.theta0 = 4 * PI / 180;
     m.T = 1.6312;
     const double w = 2 * PI / m.T, th0 = m.theta0;

@@ -2,8 +2,8 @@
  *
  * Kernels against closed forms and patch tests; consistent loads against exact integrals;
  * clamped, pinned and cantilever plates and beams against the classical solutions of
- * method.md section 5 and tests/data/clamped_plate.csv; Newmark free and damped vibration;
- * factor-once and timing, restart, bad input.  Material of the project (method.md
+ * docs/method.md section 5 and tests/data/clamped_plate.csv; Newmark free and damped vibration;
+ * factor-once and timing, restart, bad input.  Material of the project (docs/method.md
  * section 2): E = 40 MPa, rho_s = 1800 kg/m^3, t = 0.004 m, nu = 0.3.
  *
  * Lines starting with "# " are information: the convergence tables, measured errors and
