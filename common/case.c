@@ -180,10 +180,11 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         for (int k = 0; k < p->nedges && k < 4; k++)
             p->edge[k] = (int)ev->v[k];
         int line = spec_keyline(s, sec, "max");
-        if (p->nedges != 2 * (dim - 1))
+        int rigid = p->kind == CASE_RIGID;
+        if (!rigid && p->nedges != 2 * (dim - 1))
             spec_error(s, spec_keyline(s, sec, "edges"), "%s edges: a %d-D structure needs %d edge conditions, got %d",
                        w, dim, 2 * (dim - 1), p->nedges);
-        int flat = 0;
+        int flat = 0, inverted = 0;
         p->axis = -1;
         for (int a = 0; a < dim; a++)
             if (same(p->lo[a], p->hi[a])) {
@@ -191,9 +192,36 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
                 p->axis = a;
             } else if (p->hi[a] < p->lo[a]) {
                 spec_error(s, line, "%s max: %c = %g m below min %g m", w, AXES[a], p->hi[a], p->lo[a]);
+                inverted = 1;
             }
+        for (int j = 0; j < i; j++)
+            if (!strcmp(c->st[j].name, p->name))
+                spec_error(s, line, "%s: duplicate structure label", w);
+        if (rigid && c->nfill == 0)
+            spec_error(s, spec_keyline(s, sec, "kind"),
+                       "%s kind: a rigid structure is made of particles, and a scene without [fill] has none", w);
+        if (rigid && flat == 0) { /* a block: a solid box of wall particles, within the tank */
+            p->uaxis = p->vaxis = -1;
+            const spec_value *lv = spec_get(s, sec, "layers");
+            if (lv && lv->set)
+                spec_error(s, spec_keyline(s, sec, "layers"),
+                           "%s layers: a rigid block (min < max along every axis) fills its box (remove the key)", w);
+            for (int a = 0; a < dim && !inverted; a++)
+                if (p->lo[a] < lo[a] - 1e-9 || p->hi[a] > hi[a] + 1e-9)
+                    spec_error(s, line, "%s: block not within the tank along %c: [%g, %g] m not within [%g, %g] m", w,
+                               AXES[a], p->lo[a], p->hi[a], lo[a], hi[a]);
+                else if (p->hi[a] - p->lo[a] < c->l0 * (1 - 1e-9))
+                    spec_error(s, line, "%s: extent %g m along %c is smaller than the spacing %g m", w,
+                               p->hi[a] - p->lo[a], AXES[a], c->l0);
+            continue;
+        }
         if (flat != 1) {
-            spec_error(s, line, "%s: min and max must be equal along exactly one axis (the plate normal), got %d", w, flat);
+            if (rigid)
+                spec_error(s, line,
+                           "%s: a rigid structure is a wall (min = max along exactly one axis, its normal) or a block "
+                           "(min < max along every axis), got min = max along %d axes", w, flat);
+            else
+                spec_error(s, line, "%s: min and max must be equal along exactly one axis (the plate normal), got %d", w, flat);
             continue;
         }
         p->uaxis = p->vaxis = -1;
@@ -212,23 +240,23 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         if (p->kind == CASE_BAFFLE && (x <= lo[ax] + c->l0 || x >= hi[ax] - c->l0))
             spec_error(s, line, "%s: a baffle must lie inside the tank, more than one spacing from the walls: %c = %g m not in (%g, %g) m",
                        w, AXES[ax], x, lo[ax] + c->l0, hi[ax] - c->l0);
+        if (rigid && (x <= lo[ax] + c->l0 || x >= hi[ax] - c->l0))
+            spec_error(s, line, "%s: a rigid wall must lie inside the tank, more than one spacing from the walls: %c = %g m not in (%g, %g) m",
+                       w, AXES[ax], x, lo[ax] + c->l0, hi[ax] - c->l0);
         if (ax == 1 && p->kind == CASE_WALL && dim == 2)
             spec_error(s, line, "%s: elastic floors and roofs are not supported (the structure must be a side wall)", w);
         for (int a = 0; a < dim; a++) {
             if (a == ax)
                 continue;
             if (p->lo[a] < lo[a] - 1e-9 || p->hi[a] > hi[a] + 1e-9)
-                spec_error(s, line, "%s: plate not within the tank along %c: [%g, %g] m not within [%g, %g] m", w, AXES[a],
-                           p->lo[a], p->hi[a], lo[a], hi[a]);
+                spec_error(s, line, "%s: %s not within the tank along %c: [%g, %g] m not within [%g, %g] m", w,
+                           rigid ? "rigid wall" : "plate", AXES[a], p->lo[a], p->hi[a], lo[a], hi[a]);
             int n;
-            if (p->hi[a] > p->lo[a] && !whole((p->hi[a] - p->lo[a]) / p->element_size, &n))
+            if (!rigid && p->hi[a] > p->lo[a] && !whole((p->hi[a] - p->lo[a]) / p->element_size, &n))
                 spec_error(s, spec_keyline(s, sec, "element_size"),
                            "%s element_size: side %g m along %c is not a whole number of %g m elements", w,
                            p->hi[a] - p->lo[a], AXES[a], p->element_size);
         }
-        for (int j = 0; j < i; j++)
-            if (!strcmp(c->st[j].name, p->name))
-                spec_error(s, line, "%s: duplicate structure label", w);
     }
 
     /* motion */
@@ -341,6 +369,10 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
             if (p->structure < 0) {
                 spec_error(s, spec_keyline(s, sec, "structure"),
                            "%s structure: a displacement probe needs the label of a [structure], got '%s'", w, sname);
+            } else if (c->st[p->structure].kind == CASE_RIGID) {
+                spec_error(s, spec_keyline(s, sec, "structure"),
+                           "%s structure: structure %s is rigid: no displacement (name an elastic wall or baffle)", w,
+                           sname);
             } else {
                 const case_structure *st = &c->st[p->structure];
                 for (int a = 0; a < dim; a++)

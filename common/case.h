@@ -2,14 +2,15 @@
  *
  * spec.c checks each value on its own; case_from_spec() checks that they make a scene:
  * fluid inside the tank, spacing smaller than the tank, plates on a wall or inside the tank,
- * probes that name existing structures.  Shared by the preprocessor, the solver and post.
+ * rigid walls and blocks inside the tank, probes that name existing (elastic) structures.  Shared by the preprocessor, the solver and post.
  */
 #ifndef MF_CASE_H
 #define MF_CASE_H
 
 #include "spec.h"
 
-enum { CASE_WALL = 0, CASE_BAFFLE = 1 };
+/* structure kinds: the spec's choice indices (wall|baffle|rigid) and the model's "kind" */
+enum { CASE_WALL = 0, CASE_BAFFLE = 1, CASE_RIGID = 2 };
 enum { STRUCT_REST = 0, STRUCT_STATIC = 1 };
 enum { MOTION_NONE = 0, MOTION_ROLL = 1, MOTION_TABLE = 2 };
 enum { RAMP_NONE = 0, RAMP_TANH = 1 };
@@ -25,13 +26,13 @@ typedef struct case_fill {
 
 typedef struct case_structure {
     char name[SPEC_NAME_MAX];
-    int kind;          /* CASE_WALL or CASE_BAFFLE */
-    int axis;          /* normal axis 0/1/2 (x/y/z) */
-    int uaxis, vaxis;  /* in-plane axes in x, y, z order (vaxis = -1 in 2-D) */
+    int kind;          /* CASE_WALL, CASE_BAFFLE or CASE_RIGID */
+    int axis;          /* normal axis 0/1/2 (x/y/z); -1 for a rigid block (min < max along every axis) */
+    int uaxis, vaxis;  /* in-plane axes in x, y, z order (vaxis = -1 in 2-D; both -1 for a block) */
     double lo[3], hi[3];
-    double thickness, E, poisson, density, a1, a2, element_size;
-    int nedges, edge[4];
-    int layers;
+    double thickness, E, poisson, density, a1, a2, element_size; /* 0 for a rigid structure */
+    int nedges, edge[4];  /* nedges = 0 for a rigid structure */
+    int layers;           /* baffle and rigid wall: particle layers across the slab */
     double load_pressure; /* Pa */
     int initial;          /* STRUCT_REST or STRUCT_STATIC */
 } case_structure;

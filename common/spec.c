@@ -22,9 +22,11 @@ static const spec_secdef SECTIONS[] = {
     {"fluid", 0, "Particle spacing and fluid properties."},
     {"fill", 1, "A box of fluid (repeatable, one label each): lattice cells whose centre lies "
                 "inside the box (below its cosine top, with surface_amplitude) become fluid particles."},
-    {"structure", 1, "An elastic structure (repeatable): an axis-aligned rectangle (3-D plate) or "
+    {"structure", 1, "A structure (repeatable): an elastic axis-aligned rectangle (3-D plate) or "
                      "segment (2-D beam), either a tank wall (wetted on one side) or a baffle "
-                     "inside the tank (wetted on both sides). Everything else is rigid."},
+                     "inside the tank (wetted on both sides); or a rigid wall or block inside the "
+                     "tank (kind = rigid: wall particles only, no finite elements, so none of the "
+                     "keys marked 'wall and baffle only'). Everything else is rigid."},
     {"motion", 0, "Prescribed rigid motion of the tank."},
     {"probe", 1, "A named sensor, fixed in the tank frame (repeatable)."},
     {"time", 0, "Time stepping, output and checkpoint intervals."},
@@ -61,29 +63,32 @@ static const spec_keydef KEYS[] = {
   "wavelength of that cosine; 0: twice the box's lattice length, so that a box spanning the tank starts in the "
   "tank's first sloshing mode"},
 
- {"structure", "kind", SPEC_ENUM, "-", 0, 0, NULL, "wall|baffle", 0,
-  "wall: lies on a tank wall, wetted on the inner side; baffle: inside the tank, wetted on both sides"},
+ {"structure", "kind", SPEC_ENUM, "-", 0, 0, NULL, "wall|baffle|rigid", 0,
+  "wall: lies on a tank wall, wetted on the inner side; baffle: inside the tank, wetted on both sides; "
+  "rigid: a rigid wall (min = max along one axis, like a baffle) or block (min < max along every axis) "
+  "inside the tank, made of wall particles that move with the tank; it may reach the tank's walls and floor"},
  {"structure", "min", SPEC_VEC, "m", -1e3, 1e3, NULL, NULL, 0,
-  "lower corner; along the plate normal min = max (the plate's plane)"},
+  "lower corner; along the plate normal min = max (the plate's plane; a rigid block: min < max along every axis)"},
  {"structure", "max", SPEC_VEC, "m", -1e3, 1e3, NULL, NULL, 0, "upper corner"},
- {"structure", "thickness", SPEC_REAL, "m", 1e-6, 1, NULL, NULL, 0, "plate (beam) thickness t"},
- {"structure", "youngs_modulus", SPEC_REAL, "Pa", 1, 1e13, NULL, NULL, 0, "Young's modulus E"},
- {"structure", "poisson", SPEC_REAL, "-", 0, 0.499, "0.3", NULL, 0, "Poisson's ratio"},
- {"structure", "density", SPEC_REAL, "kg/m^3", 1e-3, 1e5, NULL, NULL, 0, "structure density rho_s"},
- {"structure", "rayleigh_a1", SPEC_REAL, "1/s", 0, 1e6, "0", NULL, 0, "Rayleigh damping C = a1 M + a2 K: mass factor a1"},
- {"structure", "rayleigh_a2", SPEC_REAL, "s", 0, 1, "0", NULL, 0, "Rayleigh damping: stiffness factor a2"},
- {"structure", "element_size", SPEC_REAL, "m", 1e-5, 1, NULL, NULL, 0,
+ {"structure", "thickness", SPEC_REAL, "m", 1e-6, 1, NULL, NULL, SPEC_ELASTIC, "plate (beam) thickness t"},
+ {"structure", "youngs_modulus", SPEC_REAL, "Pa", 1, 1e13, NULL, NULL, SPEC_ELASTIC, "Young's modulus E"},
+ {"structure", "poisson", SPEC_REAL, "-", 0, 0.499, "0.3", NULL, SPEC_ELASTIC, "Poisson's ratio"},
+ {"structure", "density", SPEC_REAL, "kg/m^3", 1e-3, 1e5, NULL, NULL, SPEC_ELASTIC, "structure density rho_s"},
+ {"structure", "rayleigh_a1", SPEC_REAL, "1/s", 0, 1e6, "0", NULL, SPEC_ELASTIC, "Rayleigh damping C = a1 M + a2 K: mass factor a1"},
+ {"structure", "rayleigh_a2", SPEC_REAL, "s", 0, 1, "0", NULL, SPEC_ELASTIC, "Rayleigh damping: stiffness factor a2"},
+ {"structure", "element_size", SPEC_REAL, "m", 1e-5, 1, NULL, NULL, SPEC_ELASTIC,
   "finite-element size; each side must be a whole number of elements"},
- {"structure", "edges", SPEC_ENUMLIST, "-", 2, 4, "clamped clamped clamped clamped", "clamped|free|pinned", 0,
+ {"structure", "edges", SPEC_ENUMLIST, "-", 2, 4, "clamped clamped clamped clamped", "clamped|free|pinned", SPEC_ELASTIC,
   "edge conditions at u = 0, u = lu[, v = 0, v = lv]; u, v are the in-plane axes in x, y, z order "
   "(2-D beams: the two ends)"},
- {"structure", "load_pressure", SPEC_REAL, "Pa", -1e9, 1e9, "0", NULL, 0,
+ {"structure", "load_pressure", SPEC_REAL, "Pa", -1e9, 1e9, "0", NULL, SPEC_ELASTIC,
   "uniform pressure on the wetted face, added to the fluid load (structure-only scenes, tests)"},
- {"structure", "initial", SPEC_ENUM, "-", 0, 0, "rest", "rest|static", 0,
+ {"structure", "initial", SPEC_ENUM, "-", 0, 0, "rest", "rest|static", SPEC_ELASTIC,
   "rest: starts undeformed at rest; static: starts from the static deflection under load_pressure, "
   "which is then removed (free vibration)"},
  {"structure", "layers", SPEC_INT, "-", 1, 8, "2", NULL, 0,
-  "baffle only: particle layers making up its thickness in the particle model"},
+  "baffle and rigid wall: particle layers making up its thickness in the particle model (a rigid wall's "
+  "outer tank.wall_layers on each side are wall particles, the rest dummies); not for a rigid block"},
 
  {"motion", "type", SPEC_ENUM, "-", 0, 0, "none", "none|roll|table", 0,
   "none; roll: theta(t) = alpha(t) amplitude sin(2 pi t / period) about the z-parallel axis "
@@ -690,13 +695,33 @@ void spec_apply_set(spec *s, const char *assignment, int runtime_only)
     set_value(s, sec, k, val, -1);
 }
 
+/* Is sec a [structure] whose kind is rigid (as given: a bad kind is already reported and the
+ * section is checked as an elastic one)? */
+static int rigid_structure(const spec_section *sec)
+{
+    if (strcmp(SECTIONS[sec->def].name, "structure"))
+        return 0;
+    const spec_value *v = &sec->vals[find_key("structure", "kind")];
+    return v->set && !v->bad && v->text && !strcmp(v->text, "rigid");
+}
+
 void spec_finish(spec *s)
 {
     for (int i = 0; i < s->nsec; i++) {
         spec_section *sec = &s->sec[i];
         const char *secname = SECTIONS[sec->def].name;
+        int rigid = rigid_structure(sec);
         for (int k = 0; k < NKEYS; k++) {
-            if (strcmp(KEYS[k].section, secname) || sec->vals[k].set || sec->vals[k].text || sec->vals[k].bad)
+            if (strcmp(KEYS[k].section, secname))
+                continue;
+            if (rigid && (KEYS[k].flags & SPEC_ELASTIC)) { /* neither required nor defaulted */
+                if (sec->vals[k].set)
+                    spec_error(s, sec->vals[k].line > 0 ? sec->vals[k].line : -1,
+                               "[%s %s] %s: a rigid structure has no finite elements (remove the key)", secname,
+                               sec->name, KEYS[k].name);
+                continue;
+            }
+            if (sec->vals[k].set || sec->vals[k].text || sec->vals[k].bad)
                 continue;
             if (!KEYS[k].def) {
                 if (sec->name[0])
@@ -850,9 +875,10 @@ void spec_write_reference(FILE *f)
             else if (kd->choices)
                 snprintf(range, sizeof range, "%s", kd->choices);
             static const char *tn[] = {"real", "integer", "yes/no", "choice", "vector", "text", "list"};
-            fprintf(f, "| `%s` | %s | %s | %s | %s | %s%s |\n", kd->name, tn[kd->type], kd->unit, range,
+            fprintf(f, "| `%s` | %s | %s | %s | %s | %s%s%s |\n", kd->name, tn[kd->type], kd->unit, range,
                     kd->def ? (kd->def[0] ? kd->def : "(empty)") : "**required**", kd->help,
-                    kd->flags & SPEC_RUNTIME ? " (solver `--set`)" : "");
+                    kd->flags & SPEC_RUNTIME ? " (solver `--set`)" : "",
+                    kd->flags & SPEC_ELASTIC ? " (wall and baffle only: an error for kind = rigid)" : "");
         }
     }
 }

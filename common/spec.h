@@ -17,6 +17,10 @@
 typedef enum { SPEC_REAL, SPEC_INT, SPEC_BOOL, SPEC_ENUM, SPEC_VEC, SPEC_STR, SPEC_ENUMLIST } spec_type;
 
 #define SPEC_RUNTIME 1u /* the solver may override it with --set (no re-preprocessing needed) */
+/* A [structure] key of the finite-element model: required (or defaulted) only for the elastic
+ * kinds (wall, baffle).  A rigid structure (kind = rigid: particles only) has no finite
+ * elements, so spec_finish() neither requires nor defaults it there, and refuses it when given. */
+#define SPEC_ELASTIC 2u
 
 typedef struct spec_keydef {
     const char *section; /* section type the key belongs to */
@@ -75,7 +79,8 @@ mf_status spec_parse_file(spec *s, const char *path, mf_err *e);
 /* Apply one "section[.label].key=value" override.  runtime_only: refuse keys without
  * SPEC_RUNTIME (the solver's --set).  Errors are collected like parse errors. */
 void spec_apply_set(spec *s, const char *assignment, int runtime_only);
-/* Fill defaults of every present section and add missing required keys to the errors. */
+/* Fill defaults of every present section and add missing required keys to the errors
+ * (SPEC_ELASTIC keys of a rigid structure: neither, and an error when given). */
 void spec_finish(spec *s);
 
 /* Record a problem "file:line: message" (line 0: "file: message"). */

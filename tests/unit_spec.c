@@ -138,9 +138,96 @@ int main(void)
            "[probe A]\ntype = displacement\nposition = 0 0.1\nstructure = nope\n[time]\nend=1\n",
            "x.spec:14: [probe A] structure: a displacement probe needs the label of a [structure], got 'nope'");
 
+    /* rigid structures (kind = rigid): no finite-element keys, each given one refused at its
+     * line; a wall (flat along one axis) or a block; inside the tank; no displacement probe */
+    const char *rigid_ok =
+        "[case]\nname=t\ndim=2\n[tank]\nsize = 1 0.5\n[fluid]\nspacing = 0.01\n[fill w]\nmin=0 0\nmax=0.3 0.2\n"
+        "[structure r]\nkind = rigid\nmin = 0.3 0.1\nmax = 0.3 0.5\nlayers = 3\n"
+        "[structure b]\nkind = rigid\nmin = 0.6 0\nmax = 0.7 0.05\n[time]\nend=1\n";
+    int n = load(&s, &c, rigid_ok, 0, NULL, 0);
+    TL_CHECK(n == 0 && c.nstruct == 2 && c.st[0].kind == CASE_RIGID && c.st[0].axis == 0 && c.st[0].uaxis == 1 &&
+                 c.st[0].layers == 3 && c.st[0].nedges == 0 && c.st[0].E == 0 && c.st[1].kind == CASE_RIGID &&
+                 c.st[1].axis == -1,
+             "rigid wall and block need no finite-element keys", "%d errors", n);
+    if (n)
+        dump(&s);
+    res = spec_resolved_text(&s);
+    TL_CHECK(res && !strstr(res, "youngs_modulus") && !strstr(res, "edges") && strstr(res, "kind = rigid"),
+             "a rigid structure's resolved spec has no finite-element keys", "%s", res ? res : "(null)");
+    free(res);
+    spec_release(&s);
+    case_release(&c);
+    const char *rigid_fem =
+        "[case]\nname=t\ndim=2\n[tank]\nsize = 1 0.5\n[fluid]\nspacing = 0.01\n[fill w]\nmin=0 0\nmax=0.3 0.2\n"
+        "[structure r]\nkind = rigid\nmin = 0.3 0.1\nmax = 0.3 0.5\nthickness = 0.004\nyoungs_modulus = 1e6\n"
+        "poisson = 0.3\ndensity = 1000\nrayleigh_a1 = 0\nrayleigh_a2 = 0\nelement_size = 0.01\nedges = clamped free\n"
+        "load_pressure = 1\ninitial = rest\n[time]\nend=1\n";
+    n = load(&s, &c, rigid_fem, 0, NULL, 0);
+    int lines_ok = 1;
+    static const char *fem[] = {"thickness", "youngs_modulus", "poisson", "density", "rayleigh_a1", "rayleigh_a2",
+                                "element_size", "edges", "load_pressure", "initial"};
+    for (int k = 0; k < 10; k++) {
+        char want[160];
+        snprintf(want, sizeof want, "x.spec:%d: [structure r] %s: a rigid structure has no finite elements (remove the key)",
+                 15 + k, fem[k]);
+        lines_ok &= has(&s, want);
+    }
+    TL_CHECK(n == 10 && lines_ok, "every finite-element key of a rigid structure refused at its line, all at once",
+             "%d errors", n);
+    if (n != 10 || !lines_ok)
+        dump(&s);
+    spec_release(&s);
+    case_release(&c);
+    char *rigid_set[] = {"structure.r.density=1000"};
+    n = load(&s, &c, rigid_ok, 1, rigid_set, 0);
+    TL_CHECK(n == 1 && has(&s, "--set: [structure r] density: a rigid structure has no finite elements"),
+             "a finite-element key set on a rigid structure by --set refused", "%d errors", n);
+    spec_release(&s);
+    case_release(&c);
+    char *to_wall[] = {"structure.r.kind=baffle"};
+    n = load(&s, &c, rigid_ok, 1, to_wall, 0);
+    TL_CHECK(n == 4 && has(&s, "x.spec:11: [structure r] missing required key 'youngs_modulus'"),
+             "a baffle still requires the finite-element keys", "%d errors", n);
+    if (n != 4)
+        dump(&s);
+    spec_release(&s);
+    case_release(&c);
+    const char *rigid_hdr =
+        "[case]\nname=t\ndim=2\n[tank]\nsize = 1 0.5\n[fluid]\nspacing = 0.01\n[fill w]\nmin=0 0\nmax=0.3 0.2\n"
+        "[structure r]\nkind = rigid\n";
+    snprintf(buf, sizeof buf, "%smin = 0.005 0.1\nmax = 0.005 0.5\n[time]\nend=1\n", rigid_hdr);
+    expect("rigid wall too close to a tank wall", buf,
+           "x.spec:14: [structure r]: a rigid wall must lie inside the tank, more than one spacing from the walls: x = 0.005 m not in (0.01, 0.99) m");
+    snprintf(buf, sizeof buf, "%smin = 0.5 0.1\nmax = 0.5 0.6\n[time]\nend=1\n", rigid_hdr);
+    expect("rigid wall outside the tank", buf,
+           "x.spec:14: [structure r]: rigid wall not within the tank along y: [0.1, 0.6] m not within [0, 0.5] m");
+    snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 1.1 0.1\n[time]\nend=1\n", rigid_hdr);
+    expect("rigid block outside the tank", buf,
+           "x.spec:14: [structure r]: block not within the tank along x: [0.5, 1.1] m not within [0, 1] m");
+    snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 0.505 0.1\n[time]\nend=1\n", rigid_hdr);
+    expect("rigid block thinner than the spacing", buf,
+           "x.spec:14: [structure r]: extent 0.005 m along x is smaller than the spacing 0.01 m");
+    snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 0.6 0.1\nlayers = 2\n[time]\nend=1\n", rigid_hdr);
+    expect("layers refused on a rigid block", buf,
+           "x.spec:15: [structure r] layers: a rigid block (min < max along every axis) fills its box (remove the key)");
+    const char *rigid_3d =
+        "[case]\nname=t\ndim=3\n[tank]\nsize = 1 0.5 0.2\n[fluid]\nspacing = 0.01\n[fill w]\nmin=0 0 -0.1\n"
+        "max=0.3 0.2 0.1\n[structure r]\nkind = rigid\nmin = 0.5 0.1 0\nmax = 0.5 0.1 0.1\n[time]\nend=1\n";
+    expect("a rigid line (flat along two axes) refused", rigid_3d,
+           "x.spec:14: [structure r]: a rigid structure is a wall (min = max along exactly one axis, its normal) or a block "
+           "(min < max along every axis), got min = max along 2 axes");
+    expect("rigid structure without fluid",
+           "[case]\nname=t\ndim=2\n[tank]\nsize = 1 0.5\n[fluid]\nspacing = 0.01\n[structure r]\nkind = rigid\n"
+           "min = 0.5 0\nmax = 0.5 0.1\n[time]\nend=1\n",
+           "x.spec:9: [structure r] kind: a rigid structure is made of particles, and a scene without [fill] has none");
+    snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 0.5 0.2\n[probe D]\ntype = displacement\nposition = 0.5 0.1\n"
+             "structure = r\n[time]\nend=1\n", rigid_hdr);
+    expect("displacement probe on a rigid structure", buf,
+           "x.spec:18: [probe D] structure: structure r is rigid: no displacement");
+
     /* all problems at once */
     const char *many = "[case]\nname = t\ndim = 5\nfoo = 1\n[tank]\nsize = 1 x\n[fluid]\nspacing = -1\n[time]\nend = 1\n";
-    int n = load(&s, &c, many, 0, NULL, 0);
+    n = load(&s, &c, many, 0, NULL, 0);
     TL_CHECK(n == 4 && has(&s, ":3:") && has(&s, ":4:") && has(&s, ":6:") && has(&s, ":8:"), "all errors at once",
              "%d errors", n);
     if (n != 4)
