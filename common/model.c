@@ -91,7 +91,9 @@ static mf_status write_structure(hid_t grp, const model_structure *p, int index,
         st = h5_attr_put_double(g, ".", dnames[i], &dbl[i], 1, e);
     if (!st)
         st = h5_attr_put_double(g, ".", "origin", p->origin, 3, e);
-    if (!st)
+    /* a rigid structure has no edges, and no attribute for them: HDF5 does not keep the
+     * extent of a zero-size attribute (it reads back with whatever length the reader asks) */
+    if (!st && p->kind != STRUCT_KIND_RIGID)
         st = h5_attr_put_int(g, ".", "edges", p->edge, (size_t)p->nedges, e);
     if (!st)
         st = h5_put_checked(g, "nodes", H5T_NATIVE_DOUBLE, sizeof *p->node, (size_t)p->nnodes, 3, 2, p->node, "m", e);
@@ -222,12 +224,17 @@ static mf_status read_structure(reader *r, hid_t grp, const char *name, model_st
         st = h5_attr_get_double(g, ".", dnames[i], dbl[i], 1, e);
     if (!st)
         st = h5_attr_get_double(g, ".", "origin", p->origin, 3, e);
-    p->nedges = 2 * (dim - 1);
-    if (!st)
+    int rigid = p->kind == STRUCT_KIND_RIGID, block = rigid && p->axis == -1;
+    p->nedges = rigid ? 0 : 2 * (dim - 1);
+    if (!st && !rigid)
         st = h5_attr_get_int(g, ".", "edges", p->edge, (size_t)p->nedges, e);
-    if (!st && (p->nu < 1 || p->nu > MODEL_MAX_MESH || (dim == 3 ? p->nv < 1 : p->nv != 0) || p->nv > MODEL_MAX_MESH ||
-                p->axis < 0 || p->axis >= dim || p->uaxis < 0 || p->uaxis >= dim || p->vaxis < (dim == 3 ? 0 : -1) ||
-                p->vaxis >= dim || (p->normal_sign != 1 && p->normal_sign != -1)))
+    /* a rigid wall has a plane (axis, in-plane axes) and no mesh; a rigid block neither */
+    if (!st && (rigid ? p->nu != 0 || p->nv != 0
+                      : p->nu < 1 || p->nu > MODEL_MAX_MESH || (dim == 3 ? p->nv < 1 : p->nv != 0) || p->nv > MODEL_MAX_MESH))
+        st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d for kind %d", name, p->nu, p->nv, p->kind);
+    if (!st && (block ? p->uaxis != -1 || p->vaxis != -1
+                      : p->axis < 0 || p->axis >= dim || p->uaxis < 0 || p->uaxis >= dim || p->vaxis < (dim == 3 ? 0 : -1) ||
+                            p->vaxis >= dim || (p->normal_sign != 1 && p->normal_sign != -1)))
         st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d or axes %d, %d, %d", name, p->nu, p->nv, p->axis,
                     p->uaxis, p->vaxis);
     p->nvert = dim == 3 ? 4 : 2;
@@ -235,8 +242,8 @@ static mf_status read_structure(reader *r, hid_t grp, const char *name, model_st
      * fuzz_model: 100001 x 100001 overflowed) */
     if (!st && (dim == 3 ? ((double)p->nu + 1) * ((double)p->nv + 1) : (double)p->nu + 1) * 4 > (double)INT_MAX)
         st = MF_ERR(e, MF_EIO, "structure %s: implausible mesh %d x %d", name, p->nu, p->nv);
-    p->nnodes = st ? 0 : dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
-    p->nelem = st ? 0 : dim == 3 ? p->nu * p->nv : p->nu;
+    p->nnodes = st || rigid ? 0 : dim == 3 ? (p->nu + 1) * (p->nv + 1) : p->nu + 1;
+    p->nelem = st || rigid ? 0 : dim == 3 ? p->nu * p->nv : p->nu;
     char full[160];
     void *buf;
     if (!st) {
@@ -288,6 +295,8 @@ static mf_status check_ranges(const mf_model *m, mf_err *e)
         count[m->type[p]]++;
         if (m->sid[p] < -1 || m->sid[p] >= m->nstruct)
             return MF_ERR(e, MF_EIO, "particle %d rides on structure %d of %d", p, m->sid[p], m->nstruct);
+        if (m->sid[p] >= 0 && m->st[m->sid[p]].kind == STRUCT_KIND_RIGID) /* it has no mesh to ride on */
+            return MF_ERR(e, MF_EIO, "particle %d rides on structure %s, which is rigid", p, m->st[m->sid[p]].name);
         for (int a = 0; a < 3; a++)
             if (!isfinite(m->x[3 * p + a]))
                 return MF_ERR(e, MF_EIO, "particle %d has a non-finite position", p);
@@ -297,14 +306,18 @@ static mf_status check_ranges(const mf_model *m, mf_err *e)
                       count[1], count[2], m->nfluid, m->nwall, m->ndummy);
     for (int s = 0; s < m->nstruct; s++) {
         const model_structure *p = &m->st[s];
-        int axes_ok = p->uaxis != p->axis && (m->dim == 2 ? p->vaxis == -1 : p->vaxis != p->axis && p->vaxis != p->uaxis);
+        int block = p->kind == STRUCT_KIND_RIGID && p->axis == -1;
+        int axes_ok = block ? p->uaxis == -1 && p->vaxis == -1
+                            : p->uaxis != p->axis && (m->dim == 2 ? p->vaxis == -1 : p->vaxis != p->axis && p->vaxis != p->uaxis);
         double v[] = {p->lu, p->lv, p->thickness, p->E, p->poisson, p->density, p->a1, p->a2, p->element_size,
                       p->load_pressure, p->origin[0], p->origin[1], p->origin[2]};
         int finite = 1;
         for (size_t k = 0; k < sizeof v / sizeof *v; k++)
             finite &= isfinite(v[k]) != 0;
-        if (!axes_ok || !finite || (p->kind != 0 && p->kind != 1) || (p->initial != 0 && p->initial != 1) ||
-            !(p->lu > 0) || (m->dim == 3 && !(p->lv > 0)))
+        /* a rigid structure: particles only, so no mesh (read_structure) and no initial state */
+        int rigid_ok = p->kind != STRUCT_KIND_RIGID || (p->nnodes == 0 && p->nelem == 0 && p->initial == 0);
+        if (!axes_ok || !finite || p->kind < 0 || p->kind > STRUCT_KIND_RIGID || !rigid_ok ||
+            (p->initial != 0 && p->initial != 1) || (!block && !(p->lu > 0)) || (!block && m->dim == 3 && !(p->lv > 0)))
             return MF_ERR(e, MF_EIO, "structure %s is corrupt (kind %d, initial %d, axes %d %d %d, size %g x %g m)",
                           p->name, p->kind, p->initial, p->axis, p->uaxis, p->vaxis, p->lu, p->lv);
         for (int k = 0; k < p->nnodes; k++)

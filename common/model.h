@@ -10,10 +10,18 @@
  *   /particles/position      [N][3] m, tank frame at t = 0
  *   /particles/type          [N] int8: 0 fluid, 1 wall (pressure solved), 2 dummy (never solved)
  *   /particles/structure     [N] int: index of the elastic structure a wall/dummy particle rides on, -1 rigid
- *   /structures/<label>      one group per structure, attribute index gives its order; attributes
- *                            kind, axis, uaxis, vaxis, normal_sign, nu, nv, lu, lv, origin, thickness,
- *                            youngs_modulus, poisson, density, rayleigh_a1, rayleigh_a2, element_size,
- *                            load_pressure, initial, edges; datasets nodes [Nn][3] m, elements [Ne][4] (3-D) or [Ne][2] (2-D)
+ *                            (the tank's shell and rigid structures: they move with the tank only)
+ *   /structures/<label>      one group per structure of the case, in its order (attribute index),
+ *                            so that structure indices are the case's; attributes kind (0 wall,
+ *                            1 baffle, 2 rigid), axis, uaxis, vaxis, normal_sign, nu, nv, lu, lv, origin,
+ *                            thickness, youngs_modulus, poisson, density, rayleigh_a1, rayleigh_a2,
+ *                            element_size, load_pressure, initial, edges; datasets nodes [Nn][3] m,
+ *                            elements [Ne][4] (3-D) or [Ne][2] (2-D).
+ *                            A rigid structure (kind 2) is particles only: nu = nv = 0, nodes [0][3],
+ *                            elements [0][nvert] (written unchunked), no edges attribute, the elastic
+ *                            values 0, normal_sign 1; a rigid wall has axis, uaxis, vaxis, lu, lv and
+ *                            origin like a baffle; a rigid block has axis = uaxis = vaxis = -1, lu = lv = 0,
+ *                            origin its lower corner (its box is in /spec).  No particle rides on it.
  *   /motion/table            only for [motion] type = table: [n][7] t (s), x, y, z (m), rx, ry, rz (rad),
  *                            the CSV parsed by mtable_parse() when mpsfem-pre ran; attributes of /motion:
  *                            source (the CSV's path then), source_hash (hex, h5_hash_mix of its bytes).
@@ -47,20 +55,22 @@
 #define MPSFEM_VERSION "0.1.0"
 
 enum { PT_FLUID = 0, PT_WALL = 1, PT_DUMMY = 2 };
+/* model_structure.kind: the case's CASE_WALL, CASE_BAFFLE, CASE_RIGID (case.h) */
+enum { STRUCT_KIND_WALL = 0, STRUCT_KIND_BAFFLE = 1, STRUCT_KIND_RIGID = 2 };
 
 typedef struct model_structure {
     char name[64];
     int kind, axis, uaxis, vaxis;
     int normal_sign;            /* outward normal (away from the wetted side) = normal_sign * e_axis */
-    int nu, nv;                 /* elements along u and v (nv = 0 for 2-D beams) */
+    int nu, nv;                 /* elements along u and v (nv = 0 for 2-D beams; both 0 for a rigid structure) */
     double lu, lv;              /* m */
     double origin[3];           /* m, node (0, 0) */
     double thickness, E, poisson, density, a1, a2, element_size;
     double load_pressure;       /* Pa, uniform on the wetted face */
     int initial;                /* STRUCT_REST / STRUCT_STATIC (case.h) */
     int nedges, edge[4];
-    int nnodes, nelem, nvert;   /* nvert: nodes per element (4 or 2) */
-    double *node;               /* [nnodes][3] m */
+    int nnodes, nelem, nvert;   /* nvert: nodes per element (4 or 2); nnodes = nelem = 0 when rigid */
+    double *node;               /* [nnodes][3] m (an allocation of no rows when rigid) */
     int *elem;                  /* [nelem][nvert] */
 } model_structure;
 

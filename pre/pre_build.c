@@ -108,6 +108,64 @@ static int baffle_at(const mf_case *c, const double x[3])
     return -1;
 }
 
+/* Lattice cell index of coordinate x along axis a (cell n has its centre at base + (n + 0.5) l0),
+ * as a real number: the centre of cell n is n + 0.5. */
+static double cell_coord(const mf_case *c, const mf_model *m, int a, double x)
+{
+    return (x - (a == 2 ? m->origin[2] : 0)) / c->l0;
+}
+
+/* The first of the `layers` cells, along its normal, of a rigid wall whose plane is at cell
+ * coordinate q: the run of cells whose centre is nearest the plane (i0 + layers / 2 = q,
+ * rounded; a tie, layers odd on a cell face or even on a cell centre, goes to the upper cell,
+ * with a margin so that rounding in q cannot decide it).  Integer indices, so a slab is
+ * exactly `layers` cells thick wherever its plane lies. */
+static int slab_first(double q, int layers)
+{
+    return (int)floor(q - 0.5 * layers + 0.5 + 1e-6);
+}
+
+/* Rigid structure occupying interior cell idx = (i, j, k), or -1; *type gets PT_WALL for
+ * the tank.wall_layers cells nearest the structure's surface (they can face fluid; their
+ * pressure is solved) and PT_DUMMY deeper inside (number density only), as in the tank's shell.
+ * A rigid wall is a slab of `layers` cells along its normal, its in-plane extent the cells whose
+ * centre lies within [min, max] (edges included, like a baffle); a block is the cells whose
+ * centre lies in [min, max) along every axis (like a [fill] box: an extent L is round(L / l0)
+ * cells).  A face against the tank's shell counts as surface too: those cells cost memory only. */
+static int rigid_at(const mf_case *c, const mf_model *m, const int idx[3], int *type)
+{
+    for (int s = 0; s < c->nstruct; s++) {
+        const case_structure *p = &c->st[s];
+        if (p->kind != CASE_RIGID)
+            continue;
+        int depth = 1 << 30, in = 1;
+        for (int a = 0; a < c->dim && in; a++) {
+            int n0, n1; /* cells n0 .. n1 - 1 along a */
+            if (a == p->axis) {
+                n0 = slab_first(cell_coord(c, m, a, p->lo[a]), p->layers);
+                n1 = n0 + p->layers;
+            } else if (p->axis >= 0) { /* a wall's in-plane extent, edges included */
+                n0 = (int)ceil(cell_coord(c, m, a, p->lo[a]) - 0.5 - 1e-9);
+                n1 = (int)floor(cell_coord(c, m, a, p->hi[a]) - 0.5 + 1e-9) + 1;
+            } else { /* a block: centre in [min, max) */
+                n0 = (int)ceil(cell_coord(c, m, a, p->lo[a]) - 0.5 - 1e-9);
+                n1 = (int)ceil(cell_coord(c, m, a, p->hi[a]) - 0.5 - 1e-9);
+            }
+            in = idx[a] >= n0 && idx[a] < n1;
+            /* distance in cells to the surface across the slab (a wall) or to any face (a block) */
+            if (in && (a == p->axis || p->axis < 0)) {
+                int d = idx[a] - n0 < n1 - 1 - idx[a] ? idx[a] - n0 : n1 - 1 - idx[a];
+                depth = d < depth ? d : depth;
+            }
+        }
+        if (in) {
+            *type = depth < c->wall_layers ? PT_WALL : PT_DUMMY;
+            return s;
+        }
+    }
+    return -1;
+}
+
 static mf_status build_mesh(const mf_case *c, int s, model_structure *p, mf_err *e)
 {
     const case_structure *cs = &c->st[s];
@@ -116,6 +174,18 @@ static mf_status build_mesh(const mf_case *c, int s, model_structure *p, mf_err 
     p->axis = cs->axis;
     p->uaxis = cs->uaxis;
     p->vaxis = cs->vaxis;
+    if (cs->kind == CASE_RIGID) { /* particles only (rigid_at): no mesh, no elastic values */
+        p->normal_sign = 1;
+        if (cs->axis >= 0) {
+            p->lu = cs->hi[cs->uaxis] - cs->lo[cs->uaxis];
+            p->lv = c->dim == 3 ? cs->hi[cs->vaxis] - cs->lo[cs->vaxis] : 0;
+        }
+        memcpy(p->origin, cs->lo, sizeof p->origin);
+        p->nvert = c->dim == 3 ? 4 : 2;
+        p->node = mf_calloc(e, 0, 3 * sizeof *p->node, "rigid structure (no nodes)");
+        p->elem = mf_calloc(e, 0, sizeof *p->elem, "rigid structure (no elements)");
+        return p->node && p->elem ? MF_OK : mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
     p->normal_sign = cs->kind == CASE_WALL && fabs(cs->lo[cs->axis] - (cs->axis == 2 ? -c->tank[2] / 2 : 0)) < 1e-9 ? -1 : 1;
     p->lu = cs->hi[cs->uaxis] - cs->lo[cs->uaxis];
     p->lv = c->dim == 3 ? cs->hi[cs->vaxis] - cs->lo[cs->vaxis] : 0;
@@ -248,13 +318,20 @@ mf_status pre_build(const mf_case *c, const char *spec_text, mf_model *m, pre_re
                     d = dk > d ? dk : d;
                 }
                 if (d == 0) {
-                    int inside = 0;
+                    int inside = 0, rtype = PT_WALL;
                     for (int f = 0; f < c->nfill && !inside; f++)
                         inside = in_fill(&c->fill[f], fx0[f], flam[f], x, dim);
-                    int bs = baffle_at(c, x);
+                    int bs = baffle_at(c, x), rs = bs >= 0 ? -1 : rigid_at(c, m, (int[3]){i, j, k}, &rtype);
+                    /* an interior cell holds one particle: a baffle's, else a rigid structure's
+                     * (it rides on nothing: sid -1), else fluid; a rigid structure that reaches the
+                     * tank's walls stops at the shell, whose cells are outside the interior */
                     if (bs >= 0)
                         st = push(&b, x, PT_WALL, bs, e);
-                    else if (inside)
+                    else if (rs >= 0) {
+                        st = push(&b, x, rtype, -1, e);
+                        if (rs < 16)
+                            r->rigid[rs][rtype == PT_DUMMY]++;
+                    } else if (inside)
                         st = push(&b, x, PT_FLUID, -1, e);
                 } else if (d <= L) {
                     st = push(&b, x, d <= c->wall_layers ? PT_WALL : PT_DUMMY, wall_structure(c, x, lo, hi), e);

@@ -25,7 +25,8 @@ static void usage(FILE *f)
             "\n"
             "Fills the case's boxes with fluid particles on a lattice of spacing l0, builds the wall\n"
             "and dummy particle shell, the plate (3-D) or beam (2-D) meshes of its elastic structures,\n"
-            "maps every wall particle of an elastic structure to it, and writes the model file.\n"
+            "maps every wall particle of an elastic structure to it, fills its rigid walls and blocks\n"
+            "with wall particles, and writes the model file.\n"
             "Exit codes: 0 ok, 2 bad input or usage, 3 I/O failure, 5 out of memory.\n");
 }
 
@@ -60,6 +61,12 @@ static void print_counts(const mf_case *c, const mf_model *m, const pre_report *
     printf("particles: %d fluid, %d wall, %d dummy, %d total\n", m->nfluid, m->nwall, m->ndummy, m->np);
     for (int s = 0; s < m->nstruct; s++) {
         const model_structure *p = &m->st[s];
+        if (p->kind == CASE_RIGID) {
+            int nw = s < 16 ? r->rigid[s][0] : -1, nd = s < 16 ? r->rigid[s][1] : -1;
+            printf("structure %s: rigid %s, %d particles (%d wall, %d dummy), no elements\n", p->name,
+                   p->axis >= 0 ? "wall" : "block", nw + nd, nw, nd);
+            continue;
+        }
         printf("structure %s: %s, %d nodes, %d %s (%d x %d), %d wall/dummy particles mapped\n", p->name,
                p->kind == CASE_WALL ? "wall" : "baffle", p->nnodes, p->nelem, m->dim == 3 ? "plate elements" : "beam elements",
                p->nu, m->dim == 3 ? p->nv : 1, s < 16 ? r->mapped[s] : -1);

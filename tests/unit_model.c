@@ -148,6 +148,49 @@ int main(void)
     model_release(&m);
     case_release(&c);
 
+    /* ---- a rigid structure (kind 2: no mesh, zero-row node and element datasets, no edges):
+     * read back as written; the indices the solver uses are checked after the hashes, so a
+     * file with valid hashes whose particle rides on the rigid structure, or whose rigid
+     * structure claims a mesh, or a structure of an unknown kind, is refused */
+    TL_CHECK(build("cases/dambreak2d_obstacle.spec", 0, NULL, &c, &m) == 0 && m.nstruct == 1 && m.st[0].kind == 2 &&
+                 m.st[0].nnodes == 0,
+             "dam break with a rigid block built", "%s", "pre_build failed");
+    mf_err_clear(&e);
+    w = model_write(&m, path, &e);
+    rd = w ? -1 : (int)model_read(&m2, path, &e);
+    TL_CHECK(w == 0 && rd == 0 && same_model(&m, &m2) && m2.st[0].kind == 2 && m2.st[0].axis == -1 && m2.st[0].nedges == 0,
+             "round trip with a rigid structure (no mesh)", "write %d read %d: %s", w, rd, e.msg);
+    if (rd == 0)
+        model_release(&m2);
+    int pw = 0;
+    while (pw < m.np && m.type[pw] != PT_WALL)
+        pw++;
+    m.sid[pw] = 0;
+    mf_err_clear(&e);
+    w = model_write(&m, path, &e);
+    rd = w ? -1 : (int)model_read(&m2, path, &e);
+    TL_CHECK(w == 0 && rd == MF_EINPUT && strstr(e.msg, "rides on structure block, which is rigid"),
+             "a particle riding on a rigid structure refused", "write %d read %d: %s", w, rd, e.msg);
+    m.sid[pw] = -1;
+    m.st[0].kind = 3;
+    m.st[0].nedges = 2; /* an edges attribute, as a kind other than rigid has */
+    mf_err_clear(&e);
+    w = model_write(&m, path, &e);
+    rd = w ? -1 : (int)model_read(&m2, path, &e);
+    TL_CHECK(w == 0 && rd == MF_EINPUT && strstr(e.msg, "structure block") && strstr(e.msg, "kind 3"),
+             "a structure of unknown kind refused", "write %d read %d: %s", w, rd, e.msg);
+    m.st[0].kind = 2;
+    m.st[0].nedges = 0;
+    m.st[0].nu = 4;
+    mf_err_clear(&e);
+    w = model_write(&m, path, &e);
+    rd = w ? -1 : (int)model_read(&m2, path, &e);
+    TL_CHECK(w == 0 && rd == MF_EINPUT && strstr(e.msg, "implausible mesh 4 x 0 for kind 2"),
+             "a rigid structure claiming a mesh refused", "write %d read %d: %s", w, rd, e.msg);
+    unlink(path);
+    model_release(&m);
+    case_release(&c);
+
     /* ---- damaged copies: refused naming the file, or identical */
     char *sets3[] = {"fluid.spacing=0.01"};
     TL_CHECK(build("cases/dambreak2d.spec", 1, sets3, &c, &m) == 0, "dam break built", "failed");

@@ -32,6 +32,30 @@ static int build(const char *path, int nset, char **sets, mf_case *c, mf_model *
     return st;
 }
 
+/* Two particles at one lattice site (positions equal to 1e-9 l0)?  Sorted copy, lexicographic. */
+static const double *cmp_l0;
+static int cmp_site(const void *pa, const void *pb)
+{
+    const double *x = pa, *y = pb;
+    for (int a = 0; a < 3; a++)
+        if (fabs(x[a] - y[a]) > 1e-9 * *cmp_l0)
+            return x[a] < y[a] ? -1 : 1;
+    return 0;
+}
+
+static int duplicate_sites(const mf_model *m)
+{
+    double *x = malloc(3 * sizeof *x * (size_t)m->np + 1);
+    memcpy(x, m->x, 3 * sizeof *x * (size_t)m->np);
+    cmp_l0 = &m->l0;
+    qsort(x, (size_t)m->np, 3 * sizeof *x, cmp_site);
+    int dup = 0;
+    for (int p = 1; p < m->np; p++)
+        dup += cmp_site(&x[3 * (p - 1)], &x[3 * p]) == 0;
+    free(x);
+    return dup;
+}
+
 static int same_model(const mf_model *a, const mf_model *b)
 {
     if (a->dim != b->dim || a->l0 != b->l0 || a->np != b->np || a->nfluid != b->nfluid || a->nwall != b->nwall ||
@@ -44,7 +68,10 @@ static int same_model(const mf_model *a, const mf_model *b)
         return 0;
     for (int s = 0; s < a->nstruct; s++) {
         const model_structure *p = &a->st[s], *q = &b->st[s];
-        if (strcmp(p->name, q->name) || p->nu != q->nu || p->nv != q->nv || p->E != q->E || p->thickness != q->thickness ||
+        if (strcmp(p->name, q->name) || p->kind != q->kind || p->axis != q->axis || p->uaxis != q->uaxis ||
+            p->vaxis != q->vaxis || p->nnodes != q->nnodes || p->nelem != q->nelem || p->nedges != q->nedges ||
+            p->lu != q->lu || p->lv != q->lv || memcmp(p->origin, q->origin, sizeof p->origin) ||
+            p->nu != q->nu || p->nv != q->nv || p->E != q->E || p->thickness != q->thickness ||
             p->normal_sign != q->normal_sign || p->a2 != q->a2 || memcmp(p->edge, q->edge, sizeof p->edge) ||
             memcmp(p->node, q->node, sizeof *p->node * 3 * (size_t)p->nnodes) ||
             memcmp(p->elem, q->elem, sizeof *p->elem * (size_t)p->nvert * (size_t)p->nelem))
@@ -173,6 +200,86 @@ int main(void)
     model_release(&m);
     case_release(&c);
     unlink("/tmp/mpsfem_baffle.spec");
+
+    /* rigid structures: a wall of 5 layers from the floor to the roof (its plane on a cell face:
+     * the tie puts the slab's middle cell above it, cells 13..17), W W D W W across it with
+     * 2 wall layers, and a block on the floor (5 x 4 cells, centres in [min, max)), 3 x 2 of
+     * them dummies with wall_layers = 1; every one at a lattice site of its own, sid -1, no
+     * fluid inside; both stay in the model's structures, with no mesh; the round trip */
+    f = fopen("/tmp/mpsfem_rigid.spec", "w");
+    fprintf(f, "[case]\nname=r\ndim=2\n[tank]\nsize=0.4 0.2\n[fluid]\nspacing=0.01\n[fill w]\nmin=0 0\nmax=0.4 0.1\n"
+               "[structure wall1]\nkind=rigid\nmin=0.15 0\nmax=0.15 0.2\nlayers=5\n"
+               "[structure blk]\nkind=rigid\nmin=0.3 0\nmax=0.35 0.04\n[time]\nend=1\n");
+    fclose(f);
+    for (int wl = 2; wl >= 1; wl--) {
+        char wls[32];
+        snprintf(wls, sizeof wls, "tank.wall_layers=%d", wl);
+        char *sets_r[] = {wls};
+        st = build("/tmp/mpsfem_rigid.spec", 1, sets_r, &c, &m, &r);
+        int nwall_r = 0, ndummy_r = 0, nblk_w = 0, nblk_d = 0, wrongtype = 0, fluid_in = 0, sid_bad = 0, nfluid = 0;
+        for (int p = 0; p < m.np; p++) {
+            const double *x = &m.x[3 * p];
+            int col = (int)floor(x[0] / 0.01), row = (int)floor(x[1] / 0.01);
+            int in_wall = col >= 13 && col <= 17 && row >= 0 && row < 20;
+            int in_blk = col >= 30 && col < 35 && row >= 0 && row < 4;
+            nfluid += m.type[p] == PT_FLUID;
+            if (in_wall || in_blk) {
+                fluid_in += m.type[p] == PT_FLUID;
+                sid_bad += m.sid[p] != -1;
+                int depth = in_wall ? (col - 13 < 17 - col ? col - 13 : 17 - col) : 99;
+                if (in_blk) {
+                    int dc = col - 30 < 34 - col ? col - 30 : 34 - col, dr = row < 3 - row ? row : 3 - row;
+                    depth = dc < dr ? dc : dr;
+                }
+                wrongtype += m.type[p] != (depth < wl ? PT_WALL : PT_DUMMY);
+                if (in_wall)
+                    m.type[p] == PT_WALL ? nwall_r++ : ndummy_r++;
+                else
+                    m.type[p] == PT_WALL ? nblk_w++ : nblk_d++;
+            }
+        }
+        int want_d = wl == 2 ? 20 : 3 * 20, want_bd = wl == 2 ? 0 : 3 * 2;
+        snprintf(name, sizeof name, "rigid wall and block particles (wall_layers %d): counts, types, sid -1, no fluid", wl);
+        TL_CHECK(st == 0 && nwall_r + ndummy_r == 5 * 20 && ndummy_r == want_d && nblk_w + nblk_d == 5 * 4 &&
+                     nblk_d == want_bd && wrongtype == 0 && fluid_in == 0 && sid_bad == 0 &&
+                     nfluid == 40 * 10 - 5 * 10 - 5 * 4 && r.rigid[0][0] == nwall_r && r.rigid[0][1] == ndummy_r &&
+                     r.rigid[1][0] == nblk_w && r.rigid[1][1] == nblk_d,
+                 name, "st %d: wall %d + %d dummy, block %d + %d dummy, %d wrong types, %d fluid inside, %d sid, %d fluid",
+                 st, nwall_r, ndummy_r, nblk_w, nblk_d, wrongtype, fluid_in, sid_bad, nfluid);
+        int dup = st ? -1 : duplicate_sites(&m);
+        snprintf(name, sizeof name, "rigid structures reaching the floor and roof: one particle per lattice site (wall_layers %d)", wl);
+        TL_CHECK(dup == 0, name, "%d duplicate sites", dup);
+        TL_CHECK(st == 0 && m.nstruct == 2 && m.st[0].kind == CASE_RIGID && m.st[0].nnodes == 0 && m.st[0].nelem == 0 &&
+                     m.st[0].nu == 0 && m.st[0].axis == 0 && m.st[0].uaxis == 1 && m.st[0].lu == 0.2 &&
+                     m.st[1].kind == CASE_RIGID && m.st[1].axis == -1 && m.st[1].nnodes == 0,
+                 wl == 2 ? "rigid structures kept in the model, no mesh" : "rigid structures kept in the model, no mesh (1 layer)",
+                 "nstruct %d", m.nstruct);
+        if (wl == 2) {
+            mf_err_clear(&e);
+            w = model_write(&m, "/tmp/mpsfem_unit_rigid.h5", &e);
+            rd = w ? -1 : (int)model_read(&m2, "/tmp/mpsfem_unit_rigid.h5", &e);
+            TL_CHECK(w == 0 && rd == 0 && same_model(&m, &m2) && m2.st[1].axis == -1 && m2.st[0].nnodes == 0,
+                     "model file round trip with a rigid wall and block", "write %d read %d: %s", w, rd, e.msg);
+            if (rd == 0)
+                model_release(&m2);
+            unlink("/tmp/mpsfem_unit_rigid.h5");
+        }
+        model_release(&m);
+        case_release(&c);
+    }
+    /* every shipped case: no two particles at one lattice site (baffles and rigid walls
+     * replace cells, never add to them) */
+    static const char *cases_dup[] = {"cases/gate2d.spec", "cases/dambreak2d_obstacle.spec", "cases/tank2d_e20.spec"};
+    for (int k = 0; k < 3; k++) {
+        st = build(cases_dup[k], 0, NULL, &c, &m, &r);
+        int dup = st ? -1 : duplicate_sites(&m);
+        snprintf(name, sizeof name, "%s: one particle per lattice site", cases_dup[k]);
+        TL_CHECK(st == 0 && dup == 0, name, "st %d, %d duplicates", st, dup);
+        if (!st)
+            model_release(&m);
+        case_release(&c);
+    }
+    unlink("/tmp/mpsfem_rigid.spec");
 
     /* a cosine top (surface_amplitude): per lattice column, the cells whose centre lies below
      * max_y + A cos(pi (x - x0) / L) with L the box's lattice length (0.4 m, 40 columns) */
