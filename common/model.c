@@ -91,8 +91,9 @@ static mf_status write_structure(hid_t grp, const model_structure *p, int index,
         st = h5_attr_put_double(g, ".", dnames[i], &dbl[i], 1, e);
     if (!st)
         st = h5_attr_put_double(g, ".", "origin", p->origin, 3, e);
-    /* a rigid structure has no edges, and no attribute for them: HDF5 does not keep the
-     * extent of a zero-size attribute (it reads back with whatever length the reader asks) */
+    /* a rigid structure has no edges, and no attribute for them: H5LTget_attribute_info does
+     * not report a zero-size attribute's extent (it leaves dims as they were), so an empty
+     * "edges" would read back as whatever the reader's buffer held */
     if (!st && p->kind != STRUCT_KIND_RIGID)
         st = h5_attr_put_int(g, ".", "edges", p->edge, (size_t)p->nedges, e);
     if (!st)
