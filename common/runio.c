@@ -131,6 +131,8 @@ static mf_status check_snap(const runio_snap *s, mf_err *e)
         for (int j = 0; j < k; j++)
             if (!strcmp(s->st[j].name, t->name))
                 return MF_ERR(e, MF_ENOMEM, "internal error: structure label %s appears twice", t->name);
+        if (t->nnodes == 0 && t->nelem == 0) /* a rigid structure: nothing to write (write_structures) */
+            continue;
         if (t->nnodes < 1 || t->nelem < 1 || (t->nvert != 2 && t->nvert != 4) || !t->node || !t->deflection || !t->elem)
             return MF_ERR(e, MF_ENOMEM, "internal error: structure %s: %d nodes, %d elements of %d nodes", t->name,
                           t->nnodes, t->nelem, t->nvert);
@@ -184,13 +186,17 @@ static mf_status write_structures(hid_t f, const runio_snap *s, mf_err *e)
     hid_t grp;
     MF_CHECK(e, h5_group(f, "structures", &grp, e));
     mf_status st = MF_OK;
+    int index = 0; /* of the structures written: the reader wants 0 .. n - 1 */
     for (int k = 0; k < s->nstruct && !st; k++) {
         const runio_struct *t = &s->st[k];
+        if (t->nnodes == 0 && t->nelem == 0) /* rigid: its particles are in the particle datasets */
+            continue;
         hid_t g;
         st = h5_group(grp, t->name, &g, e);
         if (st)
             break;
-        st = h5_attr_put_int(g, ".", "index", &k, 1, e);
+        st = h5_attr_put_int(g, ".", "index", &index, 1, e);
+        index++;
         if (!st)
             st = h5_attr_put_int(g, ".", "nvert", &t->nvert, 1, e);
         if (!st)

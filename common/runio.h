@@ -12,8 +12,10 @@
  *     /type                       [N] int8: 0 fluid, 1 wall, 2 dummy, 3 escaped (PT_* of model.h,
  *                                 RUNIO_PT_ESCAPED)
  *     /surface                    [N] int8: 1 = on the free surface, 0 otherwise
- *     /structures/<label>         optional, one group per elastic structure; attributes index (int,
- *                                 the structure's order), nvert (int: 4 = quads, 2 = beam segments);
+ *     /structures/<label>         optional, one group per elastic structure (one handed over with no
+ *                                 nodes and no elements, a rigid one, is left out: its particles are
+ *                                 the record); attributes index (int, the order of the structures
+ *                                 written, from 0), nvert (int: 4 = quads, 2 = beam segments);
  *                                 datasets nodes [Nn][3] double m (current earth-frame node
  *                                 positions), deflection [Nn] double m, elements [Ne][nvert] int
  *                                 (node indices from 0)
@@ -48,7 +50,8 @@ enum { RUNIO_PT_ESCAPED = 3 }; /* particle type beyond model.h's PT_FLUID/PT_WAL
 
 /* ---- snapshots: writer -------------------------------------------------------------------- */
 
-typedef struct runio_struct {       /* one elastic structure in a snapshot (optional) */
+typedef struct runio_struct {       /* one elastic structure in a snapshot (optional); with
+                                     * nnodes = nelem = 0 (a rigid structure) it is not written */
     const char *name;               /* label, [A-Za-z0-9_-]{1,63} */
     int nnodes, nelem, nvert;       /* nvert: 4 (plate quads) or 2 (beam segments) */
     const double *node;             /* [nnodes][3] current earth-frame positions, m */

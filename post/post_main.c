@@ -178,6 +178,10 @@ static void print_info(const char *path, const runio_snapdata *d)
     print_range("type", s.type, "");
     for (int k = 0; k < d->nstruct; k++) {
         const runio_structdata *t = &d->st[k];
+        if (t->nnodes == 0) { /* a rigid structure (runio writes none; another writer might) */
+            printf("structure   %s: no nodes, no elements (rigid)\n", t->name);
+            continue;
+        }
         post_range r = post_range_of(t->deflection, (size_t)t->nnodes, 1);
         printf("structure   %s: %d nodes, %d %s, deflection %.9g .. %.9g m\n", t->name, t->nnodes, t->nelem,
                t->nvert == 4 ? "quads" : "segments", r.min + 0.0, r.max + 0.0);

@@ -304,6 +304,8 @@ static mf_status convert_one(const char *snap, const char *outdir, int fluid_onl
         st = series_add(&ser[0], name, d.time, e);
     for (int k = 0; k < d.nstruct && !st; k++) {
         const runio_structdata *s = &d.st[k];
+        if (s->nnodes == 0) /* no mesh (a rigid structure, from a writer that kept it): nothing to draw */
+            continue;
         int j = 1;
         while (j < *nser && strcmp(ser[j].label, s->name))
             j++;

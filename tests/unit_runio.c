@@ -18,7 +18,9 @@
 #include <unistd.h>
 
 #include "case.h"
+#include "h5.h"
 #include "model.h"
+#include "post_vtk.h"
 #include "runio.h"
 #include "testlib.h"
 
@@ -318,6 +320,61 @@ static void test_snapshots(const char *tmp)
     y.id[5] = 100;
     st = runio_write_snapshot(run, 0, &y.s, &e);
     TL_CHECK(st == MF_ENOMEM && strstr(e.msg, "outside 0..99"), "out-of-range particle ID refused", "status %d: %s", st, e.msg);
+    free_synth(&y);
+
+    /* a rigid structure handed over (no nodes, no elements, no arrays) is left out; the
+     * elastic ones around it are written with indices 0, 1 and read back in order */
+    make_synth(&y, 3, 100, 2, 0);
+    runio_struct three[3] = {y.st[0], {.name = "block", .nnodes = 0, .nelem = 0, .nvert = 4}, y.st[1]};
+    y.s.nstruct = 3;
+    y.s.st = three;
+    snprintf(run, sizeof run, "%s/rigid", tmp);
+    mf_err_clear(&e);
+    st = runio_write_snapshot(run, 0, &y.s, &e);
+    runio_snapshot_path(path, sizeof path, run, 0);
+    runio_snapdata d;
+    mf_status rs = st ? MF_EIO : runio_read_snapshot(path, &d, &e);
+    TL_CHECK(!st && !rs && d.nstruct == 2 && !strcmp(d.st[0].name, "left") && !strcmp(d.st[1].name, "right") &&
+                 d.st[1].nnodes == y.st[1].nnodes &&
+                 !memcmp(d.st[1].node, y.st[1].node, 3 * sizeof(double) * (size_t)y.st[1].nnodes),
+             "a rigid structure (no nodes) in a snapshot is left out, the others kept in order", "write %d read %d: %s",
+             st, rs, e.msg);
+    if (!rs)
+        runio_snapdata_release(&d);
+    /* a snapshot from another writer that kept it (an empty group): read, and post's VTK
+     * conversion skips it (no .vtu for a structure without nodes) */
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT), g = -1;
+    int two = 2, nv4 = 4;
+    mf_status hs = f < 0 ? MF_EIO : h5_group(f, "structures/block", &g, &e);
+    if (!hs)
+        hs = h5_attr_put_int(g, ".", "index", &two, 1, &e);
+    if (!hs)
+        hs = h5_attr_put_int(g, ".", "nvert", &nv4, 1, &e);
+    if (!hs)
+        hs = h5_put_double(g, "nodes", 0, 3, NULL, "m", &e);
+    if (!hs)
+        hs = h5_put_double(g, "deflection", 0, 0, NULL, "m", &e);
+    if (!hs)
+        hs = h5_put_int(g, "elements", 0, 4, NULL, "node index", &e);
+    if (g >= 0)
+        H5Gclose(g);
+    if (f >= 0)
+        H5Fclose(f);
+    rs = hs ? MF_EIO : runio_read_snapshot(path, &d, &e);
+    TL_CHECK(!hs && !rs && d.nstruct == 3 && d.st[2].nnodes == 0 && d.st[2].nelem == 0,
+             "a snapshot holding a structure without nodes reads", "edit %d read %d: %s", hs, rs, e.msg);
+    if (!rs)
+        runio_snapdata_release(&d);
+    char vtk[600];
+    snprintf(vtk, sizeof vtk, "%s/vtk", run);
+    post_vtk_report vr;
+    mf_err_clear(&e);
+    rs = post_vtk_run(run, vtk, 0, &vr, &e);
+    char vtu[700];
+    snprintf(vtu, sizeof vtu, "%s/structure_block_000000.vtu", vtk);
+    TL_CHECK(!rs && vr.nsnap == 1 && vr.nstructfiles == 2 && access(vtu, F_OK) != 0,
+             "post vtk skips a structure without nodes", "status %d (%s), %d snapshots, %d structure files", rs, e.msg,
+             vr.nsnap, vr.nstructfiles);
     free_synth(&y);
 }
 
