@@ -60,6 +60,49 @@ $BIN/mpsfem-pre --bogus 2>/dev/null; rc=$?
 # the --check view prints the resolved spec, which is itself a valid spec
 $BIN/mpsfem-pre cases/tank3d_e40.spec --check >"$TMP/resolved.spec" && $BIN/mpsfem-pre "$TMP/resolved.spec" --check >/dev/null \
     && ok "resolved spec is a valid spec" || ko "resolved spec is a valid spec" "failed"
+# kind = rigid: a finite-element key given for a rigid structure is refused at its line, with
+# the others at once (exit 2, nothing written); without it, the scene errors (a displacement
+# probe naming it) at their lines; the report line of a rigid wall
+cat >"$TMP/rigid.spec" <<'X'
+[case]
+name = rigid
+dim = 2
+[tank]
+size = 0.4 0.2
+[fluid]
+spacing = 0.01
+[fill w]
+min = 0 0
+max = 0.1 0.1
+[structure holder]
+kind = rigid
+min = 0.15 0.05
+max = 0.15 0.2
+youngs_modulus = 1e6
+element_size = 0.01
+[probe D]
+type = displacement
+position = 0.15 0.1
+structure = holder
+[time]
+end = 1
+X
+$BIN/mpsfem-pre "$TMP/rigid.spec" -o "$TMP/rigid.h5" >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$TMP/rigid.h5" ] &&
+    grep -q "^mpsfem-pre: .*rigid.spec:15: \[structure holder\] youngs_modulus: a rigid structure has no finite elements (remove the key)$" "$TMP/err" &&
+    grep -q "rigid.spec:16: \[structure holder\] element_size: a rigid structure has no finite elements" "$TMP/err" &&
+    [ "$(grep -c 'rigid.spec:[0-9]*:' "$TMP/err")" -eq 2 ] &&
+    ok "finite-element keys of a rigid structure refused at their lines, together (exit 2)" ||
+    ko "finite-element keys of a rigid structure refused at their lines" "rc $rc: $(cat "$TMP/err")"
+sed -i -e '/^youngs_modulus/d' -e '/^element_size/d' "$TMP/rigid.spec"
+$BIN/mpsfem-pre "$TMP/rigid.spec" -o "$TMP/rigid.h5" >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "rigid.spec:18: \[probe D\] structure: structure holder is rigid: no displacement" "$TMP/err" &&
+    ok "a displacement probe on a rigid structure refused at its line (exit 2)" ||
+    ko "a displacement probe on a rigid structure refused" "rc $rc: $(cat "$TMP/err")"
+sed -i -e 's/^type = displacement$/type = pressure/' -e '/^structure = holder$/d' "$TMP/rigid.spec"
+$BIN/mpsfem-pre "$TMP/rigid.spec" -o "$TMP/rigid.h5" >"$TMP/out" 2>"$TMP/err" &&
+    grep -q "^structure holder: rigid wall, 30 particles (30 wall, 0 dummy), no elements$" "$TMP/out" &&
+    ok "mpsfem-pre reports a rigid wall's particles" || ko "mpsfem-pre reports a rigid wall's particles" "$(cat "$TMP/out" "$TMP/err")"
 # every shipped case preprocesses
 for f in cases/*.spec; do
     $BIN/mpsfem-pre "$f" -o "$TMP/m.h5" >/dev/null 2>"$TMP/err" && ok "case $(basename "$f")" || ko "case $f" "$(cat "$TMP/err")"
