@@ -201,11 +201,9 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
             spec_error(s, spec_keyline(s, sec, "kind"),
                        "%s kind: a rigid structure is made of particles, and a scene without [fill] has none", w);
         if (rigid && flat == 0) { /* a block: a solid box of wall particles, within the tank */
+            /* layers does not apply (the block fills its box); not refused: the resolved spec,
+             * which the solver parses again, holds its default */
             p->uaxis = p->vaxis = -1;
-            const spec_value *lv = spec_get(s, sec, "layers");
-            if (lv && lv->set)
-                spec_error(s, spec_keyline(s, sec, "layers"),
-                           "%s layers: a rigid block (min < max along every axis) fills its box (remove the key)", w);
             for (int a = 0; a < dim && !inverted; a++)
                 if (p->lo[a] < lo[a] - 1e-9 || p->hi[a] > hi[a] + 1e-9)
                     spec_error(s, line, "%s: block not within the tank along %c: [%g, %g] m not within [%g, %g] m", w,

@@ -88,7 +88,7 @@ static const spec_keydef KEYS[] = {
   "which is then removed (free vibration)"},
  {"structure", "layers", SPEC_INT, "-", 1, 8, "2", NULL, 0,
   "baffle and rigid wall: particle layers making up its thickness in the particle model (a rigid wall's "
-  "outer tank.wall_layers on each side are wall particles, the rest dummies); not for a rigid block"},
+  "outer tank.wall_layers on each side are wall particles, the rest dummies); a rigid block ignores it (it fills its box)"},
 
  {"motion", "type", SPEC_ENUM, "-", 0, 0, "none", "none|roll|table", 0,
   "none; roll: theta(t) = alpha(t) amplitude sin(2 pi t / period) about the z-parallel axis "

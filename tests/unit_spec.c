@@ -154,6 +154,15 @@ int main(void)
     res = spec_resolved_text(&s);
     TL_CHECK(res && !strstr(res, "youngs_modulus") && !strstr(res, "edges") && strstr(res, "kind = rigid"),
              "a rigid structure's resolved spec has no finite-element keys", "%s", res ? res : "(null)");
+    /* the solver parses the model's resolved spec again: it must hold no error (every default
+     * there reads as given) */
+    n2 = load(&s2, &c2, res, 0, NULL, 0);
+    TL_CHECK(n2 == 0 && c2.nstruct == 2 && c2.st[1].axis == -1, "resolved spec with rigid structures parses back",
+             "%d errors", n2);
+    if (n2)
+        dump(&s2);
+    spec_release(&s2);
+    case_release(&c2);
     free(res);
     spec_release(&s);
     case_release(&c);
@@ -207,9 +216,6 @@ int main(void)
     snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 0.505 0.1\n[time]\nend=1\n", rigid_hdr);
     expect("rigid block thinner than the spacing", buf,
            "x.spec:14: [structure r]: extent 0.005 m along x is smaller than the spacing 0.01 m");
-    snprintf(buf, sizeof buf, "%smin = 0.5 0\nmax = 0.6 0.1\nlayers = 2\n[time]\nend=1\n", rigid_hdr);
-    expect("layers refused on a rigid block", buf,
-           "x.spec:15: [structure r] layers: a rigid block (min < max along every axis) fills its box (remove the key)");
     const char *rigid_3d =
         "[case]\nname=t\ndim=3\n[tank]\nsize = 1 0.5 0.2\n[fluid]\nspacing = 0.01\n[fill w]\nmin=0 0 -0.1\n"
         "max=0.3 0.2 0.1\n[structure r]\nkind = rigid\nmin = 0.5 0.1 0\nmax = 0.5 0.1 0.1\n[time]\nend=1\n";
