@@ -35,6 +35,9 @@ typedef struct case_structure {
     int layers;           /* baffle and rigid wall: particle layers across the slab */
     double load_pressure; /* Pa */
     int initial;          /* STRUCT_REST or STRUCT_STATIC */
+    int load_model;       /* 0 auto, 1 kernel (eq. 21), 2 consistent (couple.h) */
+    int load_source;      /* 0 wall particles' pressures, 1 extrapolated from the fluid */
+    double interp_radius; /* l0 */
 } case_structure;
 
 typedef struct case_probe {

@@ -89,6 +89,16 @@ static const spec_keydef KEYS[] = {
  {"structure", "layers", SPEC_INT, "-", 1, 8, "2", NULL, 0,
   "baffle and rigid wall: particle layers making up its thickness in the particle model (a rigid wall's "
   "outer tank.wall_layers on each side are wall particles, the rest dummies); a rigid block ignores it (it fills its box)"},
+ {"structure", "load", SPEC_ENUM, "-", 0, 0, "auto", "auto|kernel|consistent", SPEC_ELASTIC,
+  "fluid load on the nodes: kernel: the paper's eq. 21, lcell^2 times the kernel mean of the wall pressures at "
+  "every node; consistent: that mean as a nodal pressure integrated against the shape functions (the nodal "
+  "forces sum to the integral of the pressure); auto: consistent when an edge is free, kernel otherwise"},
+ {"structure", "load_source", SPEC_ENUM, "-", 0, 0, "fluid", "wall|fluid", SPEC_ELASTIC,
+  "pressures eq. 21 averages: fluid: each wall particle's pressure extrapolated from its fluid neighbours with "
+  "the hydrostatic and rigid-acceleration term (no one-sided PPE row: unbiased, and stable for light walls); "
+  "wall: the wall particles' own PPE pressures (the paper; 4-6 % high, and unstable for light walls)"},
+ {"structure", "interp_radius", SPEC_REAL, "l0", 0.5, 10, "2.1", NULL, SPEC_ELASTIC,
+  "radius of the kernel interpolations between particles and nodes (eqs. 21-22), in particle spacings"},
 
  {"motion", "type", SPEC_ENUM, "-", 0, 0, "none", "none|roll|table", 0,
   "none; roll: theta(t) = alpha(t) amplitude sin(2 pi t / period) about the z-parallel axis "

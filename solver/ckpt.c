@@ -86,6 +86,8 @@ typedef struct rec {               /* the values of a checkpoint, in hash order 
     const int *pid, *sid;
     const double *time, *val;
     const char *spec;
+    int nsstate;
+    const double *sstate;
 } rec;
 
 static uint64_t rec_hash(const rec *r)
@@ -117,6 +119,10 @@ static uint64_t rec_hash(const rec *r)
     h = h5_hash_mix(h, r->time, (size_t)r->nsamples * sizeof *r->time);
     h = h5_hash_mix(h, r->val, (size_t)r->nsamples * (size_t)r->nprobe * sizeof *r->val);
     h = h5_hash_mix(h, r->spec, strlen(r->spec));
+    if (r->nsstate > 0) { /* a coupled run; rigid-tank checkpoints hash as before */
+        h = h5_hash_mix(h, &r->nsstate, sizeof r->nsstate);
+        h = h5_hash_mix(h, r->sstate, (size_t)r->nsstate * sizeof *r->sstate);
+    }
     return h;
 }
 
@@ -357,11 +363,18 @@ static mf_status write_body(hid_t f, const rec *r, mf_err *e)
     if (!st)
         st = h5_put_checked(g, "values", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsamples, (size_t)r->nprobe, 2, r->val, NULL, e);
     H5Gclose(g);
+    if (st || r->nsstate == 0)
+        return st;
+    MF_CHECK(e, h5_attr_put_int(f, ".", "nsstate", &r->nsstate, 1, e));
+    MF_CHECK(e, h5_group(f, "structures", &g, e));
+    st = put(g, "state", H5T_NATIVE_DOUBLE, 8, (size_t)r->nsstate, 0, r->sstate, "-", e);
+    H5Gclose(g);
     return st;
 }
 
 mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const ckpt_state *st, const mps_sys *s,
-                     const runio_probes *pr, const char *spec_text, char *path, size_t npath, mf_err *e)
+                     const runio_probes *pr, const double *sstate, int nsstate, const char *spec_text, char *path,
+                     size_t npath, mf_err *e)
 {
     char dir[CKPT_PATH_MAX], tmp[CKPT_PATH_MAX + 64];
     snprintf(dir, sizeof dir, "%s/ckpt", rundir);
@@ -374,7 +387,8 @@ mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const c
         return MF_ERR(e, MF_EIO, "run folder name too long: %.200s...", rundir);
     rec r = {.id = id, .st = st, .dim = s->par.dim, .np = s->np, .nescaped = s->nescaped, .nprobe = pr->nprobe,
              .nsamples = pr->n, .x = s->x, .v = s->v, .p = s->p, .X0 = s->X0, .xb = s->xb, .type = s->type,
-             .need = s->need, .pid = s->id, .sid = s->sid, .time = pr->time, .val = pr->val, .spec = spec_text};
+             .need = s->need, .pid = s->id, .sid = s->sid, .time = pr->time, .val = pr->val, .spec = spec_text,
+             .nsstate = nsstate, .sstate = sstate};
     hid_t f;
     h5_quiet();
     MF_CHECK(e, h5_create_tmp(path, tmp, sizeof tmp, &f, e)); /* in memory until h5_commit_sealed */
@@ -405,6 +419,7 @@ void ckpt_data_release(ckpt_data *d)
     free(d->time);
     free(d->val);
     free(d->spec);
+    free(d->sstate);
     memset(d, 0, sizeof *d);
 }
 
@@ -487,9 +502,21 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     MF_CHECK(e, get(f, "particles/sid", H5T_NATIVE_INT, np, 0, d->sid, e));
     MF_CHECK(e, get(f, "probes/time", H5T_NATIVE_DOUBLE, ns, 0, d->time, e));
     MF_CHECK(e, h5_get_checked(f, "probes/values", H5T_NATIVE_DOUBLE, ns, npr, 2, d->val, e));
+    if (H5Aexists(f, "nsstate") > 0) { /* the structures of a coupled run */
+        MF_CHECK(e, h5_attr_get_int(f, ".", "nsstate", &d->nsstate, 1, e));
+        size_t dims[2];
+        MF_CHECK(e, h5_extent(f, "structures/state", 1, 8, dims, e));
+        if (d->nsstate <= 0 || dims[0] != (size_t)d->nsstate)
+            return MF_ERR(e, MF_EIO, "its structure state count %d does not match dataset structures/state (%zu)",
+                          d->nsstate, dims[0]);
+        if (!(d->sstate = malloc((size_t)d->nsstate * sizeof *d->sstate)))
+            return MF_ERR(e, MF_ENOMEM, "out of memory reading a checkpoint");
+        MF_CHECK(e, get(f, "structures/state", H5T_NATIVE_DOUBLE, (size_t)d->nsstate, 0, d->sstate, e));
+    }
     rec r = {.id = &d->id, .st = &d->st, .dim = d->dim, .np = d->np, .nescaped = d->nescaped, .nprobe = d->nprobe,
              .nsamples = d->nsamples, .x = d->x, .v = d->v, .p = d->p, .X0 = d->X0, .xb = d->xb, .type = d->type,
-             .need = d->need, .pid = d->pid, .sid = d->sid, .time = d->time, .val = d->val, .spec = d->spec};
+             .need = d->need, .pid = d->pid, .sid = d->sid, .time = d->time, .val = d->val, .spec = d->spec,
+             .nsstate = d->nsstate, .sstate = d->sstate};
     unsigned long long got = rec_hash(&r);
     if (got != want)
         return MF_ERR(e, MF_EIO, "record hash mismatch (stored %016llx, computed %016llx): corrupt", want, got);

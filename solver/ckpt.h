@@ -39,6 +39,11 @@
  *                     id, sid (int), need (uint8: neighbour-list flags of the last build)
  *   /probes/time      [nsamples] double, s: the whole probe history up to t
  *   /probes/values    [nsamples][nprobe] double (Pa or m)
+ *   /structures/state coupled runs only (root attribute nsstate > 0): [nsstate] double, every
+ *                     plate's generalized displacement, velocity and acceleration and the
+ *                     coupling's stability watch (couple_get_state); the wall particles'
+ *                     offsets follow from it.  Absent for a rigid tank (the hash then covers
+ *                     exactly what it did before, so such files are unchanged)
  * Every dataset with data is chunked with HDF5's Fletcher32 filter, verified on read.
  */
 #ifndef MF_CKPT_H
@@ -87,6 +92,8 @@ typedef struct ckpt_data {
     int *pid, *sid;
     double *time, *val;             /* [nsamples], [nsamples][nprobe] */
     char *spec;
+    int nsstate;                    /* coupled runs: the structures' state (couple_get_state) */
+    double *sstate;
 } ckpt_data;
 
 /* Hash of a resolved spec without comment lines and without the keys that may change on
@@ -98,12 +105,14 @@ int ckpt_resume_key_ok(const char *assignment);
 /* RUNDIR/ckpt/ckpt_NNNNNNNNN.h5; returns the length needed, as snprintf. */
 int ckpt_path(char *buf, size_t n, const char *rundir, long long step);
 
-/* Write the checkpoint of step st->step atomically (creates RUNDIR/ckpt), then delete all
+/* Write the checkpoint of step st->step atomically (sstate[nsstate]: the structures of a
+ * coupled run, nsstate = 0 for none) (creates RUNDIR/ckpt), then delete all
  * but the newest `keep` checkpoints.  path receives the file name.  On failure (MF_EIO:
  * disk full, folder not writable) nothing is left under the final name and no older
  * checkpoint is touched. */
 mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const ckpt_state *st, const mps_sys *s,
-                     const runio_probes *pr, const char *spec_text, char *path, size_t npath, mf_err *e);
+                     const runio_probes *pr, const double *sstate, int nsstate, const char *spec_text, char *path,
+                     size_t npath, mf_err *e);
 
 /* Steps of the checkpoints in RUNDIR/ckpt, newest first (*steps malloc'd, *n = 0 and
  * *steps = NULL when there are none or the folder is missing). */

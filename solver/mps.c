@@ -20,7 +20,7 @@ void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, doubl
                 if (!i && !j && !k)
                     continue;
                 double r = l0 * sqrt((double)(i * i + j * j + k * k));
-                double w = mps_w(r, re_n), wl = mps_w(r, re_lap);
+                double w = kernel_w(r, re_n), wl = kernel_w(r, re_lap);
                 sn += w;
                 sl += wl;
                 slr2 += wl * r * r;
@@ -187,10 +187,23 @@ void mps_place_walls(mps_sys *s, const motion *mo, double t)
 {
     motion_frame f; /* the poses once, not per particle */
     motion_frame_at(mo, t, &f);
+    const double *off = s->walls.off, *vel = s->walls.vel;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++)
-        if (s->type[i] == PT_WALL || s->type[i] == PT_DUMMY)
-            motion_frame_point(&f, &s->X0[3 * i], &s->x[3 * i], &s->v[3 * i]);
+        if (s->type[i] == PT_WALL || s->type[i] == PT_DUMMY) {
+            if (!off || s->sid[i] < 0) {
+                motion_frame_point(&f, &s->X0[3 * i], &s->x[3 * i], &s->v[3 * i]);
+                continue;
+            }
+            /* an elastic wall's particle: rest position plus the coupling's offset, its rigid
+             * velocity there plus the deflection velocity turned into the earth frame */
+            const double *o = &off[3 * (size_t)s->id[i]], *u = &vel[3 * (size_t)s->id[i]];
+            double X[3] = {s->X0[3 * i] + o[0], s->X0[3 * i + 1] + o[1], s->X0[3 * i + 2] + o[2]};
+            double *v = &s->v[3 * i];
+            motion_frame_point(&f, X, &s->x[3 * i], v);
+            for (int q = 0; q < 3; q++)
+                v[q] += f.R[0][3 * q] * u[0] + f.R[0][3 * q + 1] * u[1] + f.R[0][3 * q + 2] * u[2];
+        }
 }
 
 /* ---- ordering and lists ------------------------------------------------------------- */
@@ -336,7 +349,7 @@ static void explicit_accel(mps_sys *s)
             int j = nb[k];
             if (!LIVE(s->type[j]))
                 continue;
-            double w = mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_lap);
+            double w = kernel_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_lap);
             for (int q = 0; q < dim; q++)
                 a[q] += (s->v[3 * j + q] - vi[q]) * w;
         }
@@ -414,7 +427,7 @@ static void density_and_surface(mps_sys *s)
             if (s->type[j] == PT_ESCAPED)
                 continue;
             double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-            double w = mps_w(rij, p->re_n);
+            double w = kernel_w(rij, p->re_n);
             if (w == 0)
                 continue;
             n += w;
@@ -523,7 +536,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             if (!LIVE(s->type[j]))
                 continue;
             double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-            double wl = mps_w(d, p->re_lap), wn = mps_w(d, p->re_n);
+            double wl = kernel_w(d, p->re_lap), wn = kernel_w(d, p->re_n);
             diag += c * wl;
             if (s->row[j] >= 0 && d * d < re2) {
                 col[kk] = s->row[j];
@@ -787,7 +800,7 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
             for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (LIVE(s->type[j]) && clampv(p, P[j]) < pmin &&
-                    mps_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
+                    kernel_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_n) > 0)
                     pmin = clampv(p, P[j]);
             }
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
@@ -795,7 +808,7 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
             if (!LIVE(s->type[j]))
                 continue;
             double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-            double w = mps_w(d, p->re_n);
+            double w = kernel_w(d, p->re_n);
             if (w == 0 || d == 0)
                 continue;
             double ph = p->grad == GRAD_SUM ? clampv(p, P[j]) + pi : clampv(p, P[j]) - pmin;
@@ -896,6 +909,15 @@ static void correct(mps_sys *s, double dt, int split, mps_step_stats *stt)
     stt->amax = sqrt(amax); /* the whole pressure acceleration: the adaptive step's limit */
 }
 
+/* Displacement of the inner surface normal to axis a, face side, at tank point X (along +e_a):
+ * an elastic wall's deflection (mps_walls), 0 for rigid walls.  The callers ask only for
+ * particles within a spacing of the face or beyond the shell, so rigid tanks and the interior
+ * pay nothing. */
+static double surface(const mps_sys *s, int a, int side, const double X[3])
+{
+    return s->walls.surface ? s->walls.surface(s->walls.ctx, a, side, X) : 0.0;
+}
+
 /* The hard wall limit: fluid particle i at tank-frame X lies beyond the inner surface of a
  * floor, side wall or roof (the interior box [in_lo, in_hi]; side walls of an open tank only
  * below their top; baffles are not covered).  Put it back on the surface and remove the part
@@ -910,10 +932,15 @@ static int wall_limit(mps_sys *s, const motion *mo, double t, const double R[9],
     for (int a = 0; a < p->dim; a++) {
         if (a != 1 && !p->roof && X[1] > p->wall_top) /* above an open tank's side walls */
             continue;
-        if (X[a] < p->in_lo[a])
-            X[a] = p->in_lo[a], sgn[a] = 1, fixed = 1;
-        else if (X[a] > p->in_hi[a] && (a != 1 || p->roof))
-            X[a] = p->in_hi[a], sgn[a] = -1, fixed = 1;
+        double lo = p->in_lo[a], hi = p->in_hi[a];
+        if (X[a] < lo + p->l0)
+            lo += surface(s, a, 0, X);
+        else if (X[a] > hi - p->l0)
+            hi += surface(s, a, 1, X);
+        if (X[a] < lo)
+            X[a] = lo, sgn[a] = 1, fixed = 1;
+        else if (X[a] > hi && (a != 1 || p->roof))
+            X[a] = hi, sgn[a] = -1, fixed = 1;
     }
     if (!fixed)
         return 0;
@@ -954,7 +981,8 @@ static mf_status guards(mps_sys *s, const motion *mo, double t, mps_step_stats *
         motion_to_tank(R, d, mo->a, x, X);
         int out = 0;
         for (int a = 0; a < p->dim; a++)
-            out |= X[a] < p->box_lo[a] || X[a] > p->box_hi[a];
+            out |= (X[a] < p->box_lo[a] && X[a] < p->box_lo[a] + surface(s, a, 0, X)) ||
+                   (X[a] > p->box_hi[a] && X[a] > p->box_hi[a] + surface(s, a, 1, X)); /* an elastic shell moves */
         if (!p->roof && X[1] > p->wall_top) /* above an open tank's walls: out once beside them */
             for (int a = 0; a < p->dim; a++)
                 out |= a != 1 && (X[a] < p->in_lo[a] || X[a] > p->in_hi[a]);

@@ -17,6 +17,7 @@
 #include <limits.h>
 
 #include "case.h"
+#include "kernel.h"
 #include "model.h"
 #include "motion.h"
 #include "nbr.h"
@@ -78,8 +79,21 @@ typedef struct mps_split {
     double *ga;                   /* [np][3] -grad R / rho at the fluid particles, m/s^2 */
 } mps_split;
 
+/* Elastic walls, set by the coupling (couple.h); all zero for a rigid tank.  off and vel are
+ * indexed by model id (they survive the cell re-sorting): the tank-frame offset (m) and
+ * velocity (m/s) of every wall and dummy particle from its rest position X0 (zero for rigid
+ * ones).  surface(ctx, a, side, X) is the displacement (m, along +e_a, tank frame) of the
+ * tank's inner surface normal to axis a on its low (side 0) or high (side 1) face at tank
+ * point X; NULL: the surfaces do not move.  The wall limit and the escape test use it. */
+typedef struct mps_walls {
+    const double *off, *vel;
+    double (*surface)(const void *ctx, int a, int side, const double X[3]);
+    const void *ctx;
+} mps_walls;
+
 typedef struct mps_sys {
     mps_params par;
+    mps_walls walls;
     int np, nescaped;
     double *x, *v, *p, *X0, *n;   /* [np][3] m, [np][3] m/s, [np] Pa, [np][3] m tank frame, [np] - */
     signed char *type, *surf;
@@ -97,12 +111,6 @@ typedef struct mps_sys {
     int built;
     mps_split split;
 } mps_sys;
-
-/* Kernel of Zhang, Wan & Hino (2014), docs/method.md section 1: W = re / (0.85 r + 0.15 re) - 1. */
-static inline double mps_w(double r, double re)
-{
-    return r < re ? re / (0.85 * r + 0.15 * re) - 1.0 : 0.0;
-}
 
 /* Lattice constants of a particle inside (n0, lambda) and on the flat surface (|F|0) of the
  * initial square/cubic lattice of spacing l0. */

@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, double *val)
+void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, const double *where, double *val)
 {
     double R[9], d[3];
     motion_pose(mo, t, R, d);
@@ -12,6 +12,7 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
         const case_probe *pr = &c->probe[k];
         if (pr->type == PROBE_DISPLACEMENT)
             continue;
+        const double *pos = where ? &where[3 * k] : pr->pos;
         double sw = 0, swp = 0, top = -INFINITY;
         for (int i = 0; i < s->np; i++) {
             int ty = s->type[i];
@@ -22,14 +23,14 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
             if (pr->type == PROBE_PRESSURE && ty == PT_FLUID) {
                 double r2 = 0;
                 for (int a = 0; a < dim; a++)
-                    r2 += (X[a] - pr->pos[a]) * (X[a] - pr->pos[a]);
-                double w = mps_w(sqrt(r2), pr->radius);
+                    r2 += (X[a] - pos[a]) * (X[a] - pos[a]);
+                double w = kernel_w(sqrt(r2), pr->radius);
                 sw += w;
                 swp += w * mps_acting_pressure(s, i);
             } else if (ty == PT_FLUID) {
-                double h2 = (X[0] - pr->pos[0]) * (X[0] - pr->pos[0]);
+                double h2 = (X[0] - pos[0]) * (X[0] - pos[0]);
                 if (dim == 3)
-                    h2 += (X[2] - pr->pos[2]) * (X[2] - pr->pos[2]);
+                    h2 += (X[2] - pos[2]) * (X[2] - pos[2]);
                 if (h2 < pr->radius * pr->radius && X[1] > top)
                     top = X[1];
             }

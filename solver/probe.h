@@ -11,7 +11,8 @@
  *           them).
  * wave:     free-surface elevation above the floor at the probe's (x, z): the highest fluid
  *           particle within R horizontally, plus l0 / 2 (the top of its cell); 0 when dry.
- * displacement: deflection of a structure at the probe point (filled in by the coupling).
+ * displacement: deflection of a structure at the probe point (filled in by the run from the
+ *           coupling, couple_deflection_at).
  */
 #ifndef MF_PROBE_H
 #define MF_PROBE_H
@@ -21,7 +22,8 @@
 #include "mps.h"
 
 /* Evaluate the pressure and wave probes of c at time t into val[nprobe] (displacement probes
- * are left untouched). */
-void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, double *val);
+ * are left untouched).  where[nprobe][3]: the probe points now (tank frame: a probe on an
+ * elastic wall moves with it, couple_probe_point); NULL: the case's positions. */
+void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, const double *where, double *val);
 
 #endif

@@ -17,6 +17,7 @@
 
 #include "case.h"
 #include "ckpt.h"
+#include "couple.h"
 #include "model.h"
 #include "motion.h"
 #include "mps.h"
@@ -72,10 +73,11 @@ static mf_status write_text(const char *dir, const char *name, const char *text,
     return MF_OK;
 }
 
-static mf_status write_snapshot(const char *rundir, int index, const mps_sys *s, int step, double t, mf_err *e)
+static mf_status write_snapshot(const char *rundir, int index, const mps_sys *s, int step, double t, int nst,
+                               const runio_struct *rst, mf_err *e)
 {
     runio_snap sn = {.dim = s->par.dim, .step = step, .np = s->np, .time = t, .x = s->x, .v = s->v, .p = s->p,
-                     .type = s->type, .surface = s->surf, .id = s->id, .nstruct = 0, .st = NULL};
+                     .type = s->type, .surface = s->surf, .id = s->id, .nstruct = nst, .st = rst};
     return runio_write_snapshot(rundir, index, &sn, e);
 }
 
@@ -92,10 +94,10 @@ static void fmt_eta(double s, char *buf, size_t n)
 }
 
 static mf_status write_summary(const char *rundir, const char *status, const run_stats *rs, double t, int np, int nfluid,
-                               int nescaped, mf_err *e)
+                               int nescaped, const char *extra, mf_err *e)
 {
     double wall = now() - rs->wall0;
-    char buf[2048];
+    char buf[8192];
     snprintf(buf, sizeof buf,
              "# mpsfem-solver run summary\n"
              "status = %s\nsteps = %ld\nt_end_s = %.9g\nwall_s = %.3f\ndt_min_s = %.6g\ndt_max_s = %.6g\n"
@@ -108,6 +110,8 @@ static mf_status write_summary(const char *rundir, const char *status, const run
              wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->ppe_relres_max,
              rs->dt_clamped, rs->rebuilds,
              rs->wall_fixed, omp_get_max_threads());
+    if (extra)
+        snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "%s", extra);
     return write_text(rundir, "summary.txt", buf, e);
 }
 
@@ -153,15 +157,18 @@ static const char *signame(int sig)
 /* Write the checkpoint of the loop state at a step boundary, then probes.h5 from the same
  * history (so both always agree). */
 static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, const mps_sys *s, const runio_probes *pr,
-                            const run_stats *rs, const mps_step_stats *last, double t, long step, int snap,
-                            double next_out, double next_snap, mf_err *e)
+                            const couple *cp, double *sbuf, const run_stats *rs, const mps_step_stats *last, double t,
+                            long step, int snap, double next_out, double next_snap, mf_err *e)
 {
+    int ns = (int)couple_state_len(cp);
+    if (cp)
+        couple_get_state(cp, sbuf);
     ckpt_state k = {.t = t, .next_out = next_out, .next_snap = next_snap, .step = step, .snap = snap, .last = *last,
                     .steps = rs->steps, .rebuilds = rs->rebuilds, .ppe_sum = rs->ppe_sum, .dt_min = rs->dt_min,
                     .dt_max = rs->dt_max, .ppe_max = rs->ppe_max, .warnings = rs->warnings, .ppe_warn = rs->ppe_warn,
                     .wall_fixed = rs->wall_fixed, .dt_clamped = rs->dt_clamped, .ppe_relres_max = rs->ppe_relres_max};
     char path[CKPT_PATH_MAX + 64];
-    MF_CHECK(e, ckpt_write(o->rundir, c->ckpt_keep, &x->id, &k, s, pr, x->spec_text, path, sizeof path, e));
+    MF_CHECK(e, ckpt_write(o->rundir, c->ckpt_keep, &x->id, &k, s, pr, sbuf, ns, x->spec_text, path, sizeof path, e));
     snprintf(x->rep->ckpt, sizeof x->rep->ckpt, "%s", path);
     MF_CHECK(e, runio_write_probes(o->rundir, pr, e));
     return MF_OK;
@@ -178,10 +185,29 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         motion_release(&mo);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
     }
-    st = runio_probes_init(&pr, c->dim, c->nprobe, e);
-    double *val = calloc((size_t)c->nprobe + 1, sizeof *val);
-    if (!st && !val)
+    couple *cp = NULL; /* elastic structures: the coupling (couple.h) */
+    st = couple_new(m, c, c->dt, &cp, e);
+    if (!st && cp)
+        couple_attach(cp, &s);
+    int npl = couple_nplate(cp);
+    size_t nmax = 0;
+    for (int k = 0; k < npl; k++)
+        nmax = (size_t)couple_model_structure(cp, k)->nnodes > nmax ? (size_t)couple_model_structure(cp, k)->nnodes : nmax;
+    /* snapshot arrays per plate: node positions [3], velocity [1], moments [3]; work [3] */
+    double *sbuf = malloc((couple_state_len(cp) + 1) * sizeof *sbuf), *sarr = calloc(7 * nmax * (size_t)npl + 3 * nmax + 1, sizeof *sarr);
+    runio_struct *rst = calloc((size_t)npl + 1, sizeof *rst);
+    if (!st)
+        st = runio_probes_init(&pr, c->dim, c->nprobe, e);
+    double *val = calloc((size_t)c->nprobe + 1, sizeof *val), *where = calloc(3 * (size_t)c->nprobe + 3, sizeof *where);
+    if (!st && (!val || !where || !sbuf || !sarr || !rst))
         st = MF_ERR(e, MF_ENOMEM, "out of memory");
+    for (int k = 0; !st && k < npl; k++) {
+        const model_structure *p = couple_model_structure(cp, k);
+        double *b = sarr + 7 * nmax * (size_t)k;
+        rst[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert, .node = b,
+                                .deflection = couple_nodal_deflection(cp, k), .elem = p->elem, .velocity = b + 3 * nmax,
+                                .moment = b + 4 * nmax};
+    }
     for (int k = 0; !st && k < c->nprobe; k++) {
         snprintf(pr.name[k], sizeof pr.name[k], "%s", c->probe[k].name);
         pr.type[k] = c->probe[k].type;
@@ -198,6 +224,11 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     if (!st && x->from) { /* continue at the step boundary of the checkpoint */
         const ckpt_state *k = &x->from->st;
         st = ckpt_restore(x->from, &s, &pr, e);
+        if (!st && (x->from->nsstate > 0) != (cp != NULL))
+            st = MF_ERR(e, MF_EINPUT, "checkpoint %s %s structure state, the model %s elastic structures", x->rep->ckpt,
+                        x->from->nsstate > 0 ? "holds a" : "has no", cp ? "has" : "has no");
+        if (!st && cp)
+            st = couple_set_state(cp, x->from->sstate, (size_t)x->from->nsstate, e);
         t = k->t, step = (long)k->step, snap = k->snap, next_out = k->next_out, next_snap = k->next_snap;
         last = k->last;
         rs.steps = (long)k->steps, rs.rebuilds = (long)k->rebuilds, rs.ppe_sum = (long)k->ppe_sum;
@@ -208,21 +239,35 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         last_ckpt_step = step;
         if (!st) /* the history of the checkpoint replaces whatever was written after it */
             st = runio_write_probes(o->rundir, &pr, e);
-    } else
+    } else {
+        if (!st && cp)
+            st = couple_static(cp, &s, e); /* structures with initial = static; the rest start at rest */
         mps_place_walls(&s, &mo, 0);
+    }
     const long step0 = step;
     double last_ckpt_wall = now();
     int tty = isatty(2);
     while (!st) {
         if (t >= next_out - eps) {
-            probe_sample(c, &s, &mo, t, val);
+            for (int q = 0; q < c->nprobe; q++) {
+                couple_probe_point(cp, c->probe[q].pos, &where[3 * q]);
+                if (c->probe[q].type == PROBE_DISPLACEMENT)
+                    val[q] = couple_deflection_at(cp, c->probe[q].structure, c->probe[q].pos);
+            }
+            probe_sample(c, &s, &mo, t, where, val);
             st = runio_probes_append(&pr, t, val, e);
             next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
             while (c->out_dt > 0 && next_out <= t + eps)
                 next_out += c->out_dt;
         }
         if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
-            st = write_snapshot(o->rundir, snap++, &s, (int)step, t, e);
+            double R[9], d[3];
+            motion_pose(&mo, t, R, d);
+            for (int k = 0; k < npl; k++) {
+                double *b = sarr + 7 * nmax * (size_t)k;
+                couple_snapshot(cp, k, R, d, mo.a, b, b + 3 * nmax, b + 4 * nmax, sarr + 7 * nmax * (size_t)npl);
+            }
+            st = write_snapshot(o->rundir, snap++, &s, (int)step, t, npl, rst, e);
             next_snap += c->snap_dt;
             while (next_snap <= t + eps)
                 next_snap += c->snap_dt;
@@ -234,7 +279,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
                   (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
         if ((due || sig) && step != last_ckpt_step) {
-            st = checkpoint(o, c, x, &s, &pr, &rs, &last, t, step, snap, next_out, next_snap, e);
+            st = checkpoint(o, c, x, &s, &pr, cp, sbuf, &rs, &last, t, step, snap, next_out, next_snap, e);
             if (st)
                 break;
             last_ckpt_step = step;
@@ -263,6 +308,11 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                         cfl, c->dt_min, step + 1, t, rs.dt_clamped, rs.dt_clamped == 1 ? "" : "s", c->dt_min_clamps);
         }
         st = mps_step(&s, &mo, t, dt, &last, e);
+        if (!st && cp) { /* the structural half: loads at t + dt, plate steps, wall offsets */
+            st = couple_step(cp, &s, &mo, t + dt, step + 1, last.vmax, e);
+            if (st)
+                break;
+        }
         if (st) {
             mf_err_frame(e, __FILE__, __LINE__, __func__);
             char where[64];
@@ -321,9 +371,13 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     mf_err e2;
     mf_err_clear(&e2);
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
+    char extra[4096] = "";
+    for (int k = 0; k < npl; k++) /* each structure's largest deflection and its energy now */
+        snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\n",
+                 couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k));
     if (!st2)
         st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, s.np, m->nfluid,
-                            s.nescaped, &e2);
+                            s.nescaped, extra, &e2);
     if (!st && st2)
         *e = e2, st = st2;
     if (!o->quiet && !st) {
@@ -336,7 +390,16 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                 rs.ppe_max, wall > 0 ? s.np * (double)(rs.steps - step0) / wall : 0, s.nescaped, rs.wall_fixed, rs.ppe_warn,
                 rs.dt_clamped, rs.warnings);
     }
+    if (!o->quiet && !st)
+        for (int k = 0; k < npl; k++)
+            fprintf(stderr, "mpsfem-solver: structure %s: largest deflection %.4g mm\n", couple_name(cp, k),
+                    1e3 * couple_wmax(cp, k));
     free(val);
+    free(where);
+    free(sbuf);
+    free(sarr);
+    free(rst);
+    couple_free(&cp);
     runio_probes_release(&pr);
     mps_release(&s);
     motion_release(&mo);
@@ -355,24 +418,6 @@ static plate_desc plate_desc_of(const mf_model *m, const model_structure *p)
     for (int k = 0; k < 4; k++)
         d.edge[k] = k < p->nedges ? (plate_edge)p->edge[k] : PLATE_CLAMPED;
     return d;
-}
-
-/* Deflection at a tank-frame point of structure p from its nodal deflections w: bilinear
- * (plates) or linear (beams) interpolation in the element holding the point. */
-static double deflection_at(const model_structure *p, int dim, const double *w, const double pos[3])
-{
-    double du = p->lu / p->nu, u = (pos[p->uaxis] - p->origin[p->uaxis]) / du;
-    int i = (int)floor(u);
-    i = i < 0 ? 0 : (i >= p->nu ? p->nu - 1 : i);
-    double s = u - i;
-    if (dim == 2)
-        return (1 - s) * w[i] + s * w[i + 1];
-    double dv = p->lv / p->nv, v = (pos[p->vaxis] - p->origin[p->vaxis]) / dv;
-    int j = (int)floor(v);
-    j = j < 0 ? 0 : (j >= p->nv ? p->nv - 1 : j);
-    double r = v - j;
-    int n0 = j * (p->nu + 1) + i, n1 = n0 + p->nu + 1;
-    return (1 - s) * (1 - r) * w[n0] + s * (1 - r) * w[n0 + 1] + (1 - s) * r * w[n1] + s * r * w[n1 + 1];
 }
 
 /* Current node positions: rest position plus w along the outward normal. */
@@ -439,7 +484,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         if (t >= next_out - eps) {
             for (int q = 0; q < c->nprobe; q++)
                 val[q] = c->probe[q].type == PROBE_DISPLACEMENT
-                             ? deflection_at(&m->st[c->probe[q].structure], m->dim, w[c->probe[q].structure], c->probe[q].pos)
+                             ? couple_interp_w(&m->st[c->probe[q].structure], m->dim, w[c->probe[q].structure], c->probe[q].pos)
                              : 0.0;
             st = runio_probes_append(&pr, t, val, e);
             next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
@@ -483,7 +528,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     mf_err_clear(&e2);
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
     if (!st2)
-        st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, 0, 0, 0, &e2);
+        st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, 0, 0, 0, NULL, &e2);
     if (!st && st2)
         *e = e2, st = st2;
     if (!st && !o->quiet) {
@@ -693,10 +738,13 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         spec_print_errors(&s, "mpsfem-solver");
         goto done;
     }
-    if (m.nstruct > 0 && m.nfluid > 0) {
+    int nelastic = 0;
+    for (int k = 0; k < m.nstruct; k++)
+        nelastic += m.st[k].kind == CASE_WALL || m.st[k].kind == CASE_BAFFLE;
+    if (nelastic > 0 && m.nfluid > 0 && c.adaptive) {
         st = MF_ERR(e, MF_EINPUT,
-                    "%s has elastic structures and fluid: fluid-structure coupling is not implemented yet "
-                    "(run the rigid case, or a structure-only scene)",
+                    "%s couples elastic structures with the fluid: that needs a fixed time step (time.adaptive = no; "
+                    "the plates' Newmark matrix is factored for one dt)",
                     model);
         goto done;
     }

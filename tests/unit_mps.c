@@ -562,9 +562,9 @@ static op_err lattice_ops(const char *path, double l0, double re_lap, const fiel
         d = sqrt(d);
         if (j == i || d >= fmax(p->re_lap, p->re_n))
             continue;
-        sn += mps_w(d, p->re_n);
-        sl_ += mps_w(d, p->re_lap);
-        slr2 += mps_w(d, p->re_lap) * d * d;
+        sn += kernel_w(d, p->re_n);
+        sl_ += kernel_w(d, p->re_lap);
+        slr2 += kernel_w(d, p->re_lap) * d * d;
         nn++;
     }
     r.n0 = fabs(p->n0 / sn - 1);
@@ -599,7 +599,7 @@ static op_err lattice_ops(const char *path, double l0, double re_lap, const fiel
             d += (s->x[3 * j + q] - xi[q]) * (s->x[3 * j + q] - xi[q]);
         d = sqrt(d);
         if (j != i && d < p->re_n)
-            S += dim / p->n0 * (fabs(P[j]) + fabs(P[i])) * mps_w(d, p->re_n) / d;
+            S += dim / p->n0 * (fabs(P[j]) + fabs(P[i])) * kernel_w(d, p->re_n) / d;
     }
     r.tol_grad = roundoff(nn, xmax, l0, S) / gn;
     for (int form = GRAD_SUM; form <= GRAD_MIN; form++) {
@@ -638,7 +638,7 @@ static op_err lattice_ops(const char *path, double l0, double re_lap, const fiel
         }
         d = sqrt(d);
         if (j != i && d < p->re_n)
-            Sv += dim / p->n0 * dv * mps_w(d, p->re_n) / d;
+            Sv += dim / p->n0 * dv * kernel_w(d, p->re_n) / d;
     }
     int id = s->id[i];
     mps_step(s, &sc.mo, 0, DT_FROZEN, &st, &e); /* the PPE with its huge source may stop short: b is all we read */
@@ -794,9 +794,9 @@ static void operator_forms(void)
                 continue;
             double *b = w ? bs : bt;
             for (int q = 0; q < 2; q++)
-                b[q] += 2.0 / p->n0 * r[q] / (d * d) * mps_w(d, p->re_n);
+                b[q] += 2.0 / p->n0 * r[q] / (d * d) * kernel_w(d, p->re_n);
             if (!w)
-                S += 2.0 / p->n0 * mps_w(d, p->re_n) / d;
+                S += 2.0 / p->n0 * kernel_w(d, p->re_n) / d;
         }
     const double p0 = 1500;
     for (int j = 0; j < np; j++)
@@ -915,7 +915,7 @@ static void ppe_structure(void)
             double d = 0;
             for (int q = 0; q < p->dim; q++)
                 d += (s->x[3 * j + q] - s->x[3 * i + q]) * (s->x[3 * j + q] - s->x[3 * i + q]);
-            slack += c * mps_w(sqrt(d), p->re_lap);
+            slack += c * kernel_w(sqrt(d), p->re_lap);
         }
         double dev = fabs(val[rp[r]] - off - slack) / terms;
         worst_dom = fmax(worst_dom, dev);

@@ -77,12 +77,12 @@ int main(void)
     check(3, 14, 4.3, "3-D neighbour lists equal brute force (cutoff 4.3 l0)");
     check(3, 10, 2.4, "3-D neighbour lists equal brute force (cutoff 2.4 l0)");
     /* kernel and lattice constants */
-    TL_CHECK(mps_w(0.5, 2.1) > 0 && mps_w(2.1, 2.1) == 0 && mps_w(3, 2.1) == 0, "kernel support", "W(re) != 0");
-    TL_REL(mps_w(1.0, 2.1), 2.1 / (0.85 + 0.15 * 2.1) - 1, 1e-15, "kernel value (Zhang, Wan & Hino 2014)");
+    TL_CHECK(kernel_w(0.5, 2.1) > 0 && kernel_w(2.1, 2.1) == 0 && kernel_w(3, 2.1) == 0, "kernel support", "W(re) != 0");
+    TL_REL(kernel_w(1.0, 2.1), 2.1 / (0.85 + 0.15 * 2.1) - 1, 1e-15, "kernel value (Zhang, Wan & Hino 2014)");
     double n0, nl, la, F0;
     mps_lattice_constants(2, 1.0, 2.1, 2.1, &n0, &nl, &la, &F0);
     /* 2-D lattice within 2.1: 4 at 1, 4 at sqrt 2, 4 at 2 */
-    double want = 4 * mps_w(1, 2.1) + 4 * mps_w(sqrt(2), 2.1) + 4 * mps_w(2, 2.1);
+    double want = 4 * kernel_w(1, 2.1) + 4 * kernel_w(sqrt(2), 2.1) + 4 * kernel_w(2, 2.1);
     TL_REL(n0, want, 1e-14, "2-D n0 on the square lattice");
     TL_CHECK(F0 > 0 && nl == n0, "surface |F|0 positive", "F0 %g", F0);
     return tl_finish();

@@ -1,0 +1,620 @@
+/* couple.c - fluid-structure coupling by kernel-function-based interpolation (KFBI).  See
+ * couple.h; the equations are docs/method.md section 3. */
+#include "couple.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "kernel.h"
+#include "plate.h"
+
+enum { LOAD_AUTO = 0, LOAD_KERNEL = 1, LOAD_CONSISTENT = 2 };
+enum { SRC_WALL = 0, SRC_FLUID = 1 };
+
+typedef struct cplate {
+    int sidx;                  /* index in the model's structures */
+    const model_structure *ms;
+    plate *pl;
+    int nn, load, source, baffle;
+    double face;               /* tank-frame coordinate of the wetted face (walls) or mid-plane (baffles) */
+    double area;               /* A_n of eq. 21: lcell^2 (beams lcell) */
+    /* eq. 21: node n -> particles f_id[f_off[n] .. f_off[n + 1]) (model ids), weights, face */
+    int *f_off, *f_id;
+    double *f_w;
+    signed char *f_side;
+    /* eq. 22: moving particle q (model id m_id[q]) -> nodes d_node[d_off[q] .. d_off[q + 1]) */
+    int nm, *m_id, *d_off, *d_node;
+    double *d_w;
+    double *w, *wd, *fn, *pn, *pm; /* [nn]: deflection, velocity, force, pressure, kernel mean */
+    double wmax, e_prev, grow;     /* watch state (grow: consecutive growing steps) */
+} cplate;
+
+struct couple {
+    int dim, np, nplate;
+    cplate *p;
+    double rho, g, l0, re_n, height; /* height: the tank's, for the speed watch */
+    double in_lo[3], in_hi[3];
+    int *slot;                 /* [np] slot of each model id, refreshed from s->id */
+    double *off, *vel;         /* [np][3] tank-frame offsets and velocities (mps_walls) */
+    double *pw;                /* [np] wall pressures by model id for the current loads */
+};
+
+static void node_rest(const couple *cp, const cplate *q, int n, double X[3])
+{
+    memcpy(X, &q->ms->node[3 * n], 3 * sizeof *X);
+    X[q->ms->axis] = q->face;
+    if (cp->dim == 2)
+        X[2] = 0;
+}
+
+double couple_interp_w(const model_structure *p, int dim, const double *w, const double X[3])
+{
+    double du = p->lu / p->nu, u = (X[p->uaxis] - p->origin[p->uaxis]) / du;
+    int i = (int)floor(u);
+    i = i < 0 ? 0 : (i >= p->nu ? p->nu - 1 : i);
+    double s = u - i;
+    if (dim == 2)
+        return (1 - s) * w[i] + s * w[i + 1];
+    double dv = p->lv / p->nv, v = (X[p->vaxis] - p->origin[p->vaxis]) / dv;
+    int j = (int)floor(v);
+    j = j < 0 ? 0 : (j >= p->nv ? p->nv - 1 : j);
+    double r = v - j;
+    int n0 = j * (p->nu + 1) + i, n1 = n0 + p->nu + 1;
+    return (1 - s) * (1 - r) * w[n0] + s * (1 - r) * w[n0 + 1] + (1 - s) * r * w[n1] + s * r * w[n1 + 1];
+}
+
+/* Growable int/double pair arrays for the stencils. */
+typedef struct grow {
+    int n, cap, *id;
+    double *w;
+    signed char *side;
+} grow;
+
+static int grow_push(grow *g, int id, double w, int side)
+{
+    if (g->n == g->cap) {
+        int cap = g->cap ? 2 * g->cap : 1024;
+        int *a = realloc(g->id, (size_t)cap * sizeof *a);
+        if (!a)
+            return -1;
+        g->id = a;
+        double *b = realloc(g->w, (size_t)cap * sizeof *b);
+        if (!b)
+            return -1;
+        g->w = b;
+        signed char *c = realloc(g->side, (size_t)cap);
+        if (!c)
+            return -1;
+        g->side = c;
+        g->cap = cap;
+    }
+    g->id[g->n] = id, g->w[g->n] = w, g->side[g->n] = (signed char)side;
+    g->n++;
+    return 0;
+}
+
+/* Is model particle i (tank frame X) a load particle of plate q, and on which face? */
+static int load_particle(const couple *cp, const cplate *q, const mf_model *m, int i, int *side)
+{
+    if (m->type[i] != PT_WALL)
+        return 0;
+    const double *X = &m->x[3 * (size_t)i];
+    int a = q->ms->axis;
+    if (q->baffle) {
+        if (m->sid[i] != q->sidx)
+            return 0;
+        *side = X[a] < q->face ? 0 : 1;
+        return 1;
+    }
+    *side = 0; /* a wall: the particles of its shell, beyond the face */
+    return q->ms->normal_sign < 0 ? X[a] < cp->in_lo[a] : X[a] > cp->in_hi[a];
+}
+
+static double dist_inplane(const model_structure *p, int dim, const double *a, const double *b)
+{
+    double du = a[p->uaxis] - b[p->uaxis], r2 = du * du;
+    if (dim == 3) {
+        double dv = a[p->vaxis] - b[p->vaxis];
+        r2 += dv * dv;
+    }
+    return sqrt(r2);
+}
+
+static mf_status build_stencils(couple *cp, cplate *q, const mf_model *m, double re, mf_err *e)
+{
+    const model_structure *p = q->ms;
+    grow g = {0};
+    q->f_off = calloc((size_t)q->nn + 1, sizeof *q->f_off);
+    if (!q->f_off)
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    int *cand = malloc(((size_t)m->np + 1) * sizeof *cand), nc = 0;
+    if (!cand)
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    for (int i = 0; i < m->np; i++) {
+        int side;
+        if (load_particle(cp, q, m, i, &side))
+            cand[nc++] = i;
+    }
+    mf_status st = MF_OK;
+    for (int n = 0; n < q->nn && !st; n++) {
+        double Xn[3];
+        node_rest(cp, q, n, Xn);
+        double sw[2] = {0, 0};
+        for (int k = 0; k < nc; k++) {
+            int i = cand[k], side;
+            load_particle(cp, q, m, i, &side);
+            const double *X = &m->x[3 * (size_t)i];
+            double r2 = 0;
+            for (int a = 0; a < cp->dim; a++)
+                r2 += (X[a] - Xn[a]) * (X[a] - Xn[a]);
+            double w = kernel_w(sqrt(r2), re);
+            if (w <= 0)
+                continue;
+            if (grow_push(&g, i, w, side)) {
+                st = MF_ERR(e, MF_ENOMEM, "out of memory");
+                break;
+            }
+            sw[side] += w;
+        }
+        if (!st && (sw[0] <= 0 || (q->baffle && sw[1] <= 0)))
+            st = MF_ERR(e, MF_EINPUT,
+                        "structure %s: node %d at (%g, %g, %g) m has no wall particle%s within the interpolation radius "
+                        "%g m (raise [structure %s] interp_radius)",
+                        p->name, n, Xn[0], Xn[1], Xn[2], q->baffle ? " on one face" : "", re, p->name);
+        for (int k = q->f_off[n]; !st && k < g.n; k++) /* normalise: weights sum to 1 per face */
+            g.w[k] /= sw[(int)g.side[k]];
+        q->f_off[n + 1] = g.n;
+    }
+    free(cand);
+    q->f_id = g.id, q->f_w = g.w, q->f_side = g.side;
+    if (st)
+        return st;
+    /* eq. 22: every wall and dummy particle riding on the structure, from the nodes around it */
+    grow d = {0};
+    q->nm = 0;
+    for (int i = 0; i < m->np; i++)
+        q->nm += m->sid[i] == q->sidx && (m->type[i] == PT_WALL || m->type[i] == PT_DUMMY);
+    q->m_id = malloc(((size_t)q->nm + 1) * sizeof *q->m_id);
+    q->d_off = calloc((size_t)q->nm + 1, sizeof *q->d_off);
+    if (!q->m_id || !q->d_off)
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    int k = 0;
+    for (int i = 0; i < m->np && !st; i++) {
+        if (m->sid[i] != q->sidx || (m->type[i] != PT_WALL && m->type[i] != PT_DUMMY))
+            continue;
+        const double *X = &m->x[3 * (size_t)i];
+        double sw = 0;
+        int d0 = d.n;
+        for (int n = 0; n < q->nn && !st; n++) {
+            double w = kernel_w(dist_inplane(p, cp->dim, X, &p->node[3 * n]), re);
+            if (w > 0) {
+                if (grow_push(&d, n, w, 0))
+                    st = MF_ERR(e, MF_ENOMEM, "out of memory");
+                sw += w;
+            }
+        }
+        if (!st && sw <= 0)
+            st = MF_ERR(e, MF_EINPUT,
+                        "structure %s: particle %d at (%g, %g, %g) m has no node within the interpolation radius %g m "
+                        "(raise [structure %s] interp_radius)",
+                        p->name, i, X[0], X[1], X[2], re, p->name);
+        for (int j = d0; !st && j < d.n; j++)
+            d.w[j] /= sw;
+        q->m_id[k] = i;
+        q->d_off[++k] = d.n;
+    }
+    q->d_node = d.id, q->d_w = d.w;
+    free(d.side);
+    return st;
+}
+
+static void update_offsets(couple *cp)
+{
+    for (int k = 0; k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        plate_deflection(q->pl, q->w);
+        plate_velocity(q->pl, q->wd);
+        int a = q->ms->axis, sg = q->ms->normal_sign;
+        for (int j = 0; j < q->nm; j++) {
+            double w = 0, wd = 0;
+            for (int i = q->d_off[j]; i < q->d_off[j + 1]; i++) {
+                w += q->d_w[i] * q->w[q->d_node[i]];
+                wd += q->d_w[i] * q->wd[q->d_node[i]];
+            }
+            size_t id = (size_t)q->m_id[j];
+            cp->off[3 * id + a] = sg * w;
+            cp->vel[3 * id + a] = sg * wd;
+        }
+        for (int n = 0; n < q->nn; n++)
+            q->wmax = fmax(q->wmax, fabs(q->w[n]));
+    }
+}
+
+static double surface_cb(const void *ctx, int a, int side, const double X[3])
+{
+    const couple *cp = ctx;
+    for (int k = 0; k < cp->nplate; k++) {
+        const cplate *q = &cp->p[k];
+        const model_structure *p = q->ms;
+        if (q->baffle || p->axis != a || (side == 0) != (p->normal_sign < 0))
+            continue;
+        int in = 1;
+        for (int b = 0; b < cp->dim && in; b++)
+            if (b != a)
+                in = X[b] >= p->origin[b] - 1e-9 && X[b] <= p->origin[b] + (b == p->uaxis ? p->lu : p->lv) + 1e-9;
+        if (in)
+            return p->normal_sign * couple_interp_w(p, cp->dim, q->w, X);
+    }
+    return 0;
+}
+
+mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **out, mf_err *e)
+{
+    *out = NULL;
+    int n = 0;
+    for (int k = 0; k < m->nstruct; k++)
+        n += m->st[k].kind == CASE_WALL || m->st[k].kind == CASE_BAFFLE;
+    if (n == 0)
+        return MF_OK;
+    couple *cp = calloc(1, sizeof *cp);
+    if (!cp)
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    cp->dim = m->dim, cp->np = m->np, cp->nplate = n;
+    cp->rho = c->rho, cp->g = c->g, cp->l0 = m->l0, cp->re_n = c->re_n * m->l0, cp->height = m->tank_eff[1];
+    for (int a = 0; a < 3; a++) {
+        cp->in_lo[a] = a == 2 ? m->origin[2] : 0;
+        cp->in_hi[a] = a == 2 ? -m->origin[2] : m->tank_eff[a];
+    }
+    cp->p = calloc((size_t)n, sizeof *cp->p);
+    cp->slot = malloc(((size_t)m->np + 1) * sizeof *cp->slot);
+    cp->off = calloc(3 * (size_t)m->np + 3, sizeof *cp->off);
+    cp->vel = calloc(3 * (size_t)m->np + 3, sizeof *cp->vel);
+    cp->pw = calloc((size_t)m->np + 1, sizeof *cp->pw);
+    mf_status st = cp->p && cp->slot && cp->off && cp->vel && cp->pw ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
+    int j = 0;
+    for (int k = 0; k < m->nstruct && !st; k++) {
+        const model_structure *p = &m->st[k];
+        if (p->kind != CASE_WALL && p->kind != CASE_BAFFLE)
+            continue;
+        const case_structure *cs = &c->st[k];
+        cplate *q = &cp->p[j++];
+        q->sidx = k, q->ms = p, q->baffle = p->kind == CASE_BAFFLE;
+        q->nn = p->nnodes;
+        q->source = cs->load_source;
+        int free_edge = 0;
+        for (int d = 0; d < p->nedges; d++)
+            free_edge |= p->edge[d] == 1; /* PLATE_FREE */
+        q->load = cs->load_model != LOAD_AUTO ? cs->load_model : free_edge ? LOAD_CONSISTENT : LOAD_KERNEL;
+        q->area = m->dim == 3 ? p->element_size * p->element_size : p->element_size;
+        int a = p->axis;
+        q->face = q->baffle ? p->origin[a] : p->normal_sign < 0 ? cp->in_lo[a] : cp->in_hi[a];
+        plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
+                        .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
+                        .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2};
+        for (int q2 = 0; q2 < 4; q2++)
+            d.edge[q2] = q2 < p->nedges ? (plate_edge)p->edge[q2] : PLATE_CLAMPED;
+        st = plate_new(&d, dt, &q->pl, e);
+        if (st)
+            break;
+        q->w = calloc((size_t)q->nn, sizeof *q->w);
+        q->wd = calloc((size_t)q->nn, sizeof *q->wd);
+        q->fn = calloc((size_t)q->nn, sizeof *q->fn);
+        q->pn = calloc((size_t)q->nn, sizeof *q->pn);
+        q->pm = calloc((size_t)q->nn, sizeof *q->pm);
+        if (!q->w || !q->wd || !q->fn || !q->pn || !q->pm) {
+            st = MF_ERR(e, MF_ENOMEM, "out of memory");
+            break;
+        }
+        st = build_stencils(cp, q, m, cs->interp_radius * m->l0, e);
+    }
+    if (st) {
+        couple_free(&cp);
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    *out = cp;
+    return MF_OK;
+}
+
+void couple_free(couple **cpp)
+{
+    couple *cp = cpp ? *cpp : NULL;
+    if (!cp)
+        return;
+    for (int k = 0; cp->p && k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        plate_free(&q->pl);
+        free(q->f_off), free(q->f_id), free(q->f_w), free(q->f_side);
+        free(q->m_id), free(q->d_off), free(q->d_node), free(q->d_w);
+        free(q->w), free(q->wd), free(q->fn), free(q->pn), free(q->pm);
+    }
+    free(cp->p), free(cp->slot), free(cp->off), free(cp->vel), free(cp->pw);
+    free(cp);
+    *cpp = NULL;
+}
+
+int couple_nplate(const couple *cp)
+{
+    return cp ? cp->nplate : 0;
+}
+
+void couple_attach(couple *cp, mps_sys *s)
+{
+    update_offsets(cp);
+    s->walls = (mps_walls){.off = cp->off, .vel = cp->vel, .surface = surface_cb, .ctx = cp};
+}
+
+/* Rigid acceleration of the tank at earth point x... at tank point X, time t (central
+ * difference of motion_point's velocity). */
+static void tank_accel(const motion *mo, double t, const double X[3], double acc[3])
+{
+    const double h = 1e-5;
+    double x[3], vp[3], vm[3];
+    motion_point(mo, t + h, X, x, vp);
+    motion_point(mo, t - h, X, x, vm);
+    for (int q = 0; q < 3; q++)
+        acc[q] = (vp[q] - vm[q]) / (2 * h);
+}
+
+/* load_source = fluid: wall particle i's pressure extrapolated from its fluid neighbours. */
+static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *mo, double t, int i)
+{
+    if (i >= s->nl.np || !s->need[i])
+        return 0; /* no list: no fluid can reach it */
+    double X[3], R[9], d[3], acc[3], ge[3] = {0, -cp->g, 0};
+    motion_pose(mo, t, R, d);
+    motion_to_tank(R, d, mo->a, &s->x[3 * i], X);
+    tank_accel(mo, t, X, acc);
+    const double *xi = &s->x[3 * i];
+    double sw = 0, swp = 0;
+    for (nbr_off k = s->nl.start[i]; k < s->nl.start[i + 1]; k++) {
+        int j = s->nl.idx[k];
+        if (s->type[j] != PT_FLUID)
+            continue;
+        const double *xj = &s->x[3 * j];
+        double r2 = 0, dp = 0;
+        for (int q = 0; q < cp->dim; q++) {
+            r2 += (xi[q] - xj[q]) * (xi[q] - xj[q]);
+            dp += (ge[q] - acc[q]) * (xi[q] - xj[q]);
+        }
+        double w = kernel_w(sqrt(r2), cp->re_n);
+        sw += w;
+        swp += w * (mps_acting_pressure(s, j) + cp->rho * dp);
+    }
+    return sw > 0 ? swp / sw : 0;
+}
+
+void couple_loads(couple *cp, int k, const mps_sys *s, const motion *mo, double t, double *fnode, double *pnode,
+                  double *pmean)
+{
+    cplate *q = &cp->p[k];
+    for (int i = 0; i < s->np; i++)
+        cp->slot[s->id[i]] = i;
+    const double lp = q->ms->load_pressure;
+    for (int n = 0; n < q->nn; n++) {
+        double pf[2] = {0, 0};
+        for (int j = q->f_off[n]; j < q->f_off[n + 1]; j++) {
+            int i = cp->slot[q->f_id[j]];
+            double P = q->source == SRC_FLUID ? fluid_pressure(cp, s, mo, t, i) : s->p[i];
+            pf[(int)q->f_side[j]] += q->f_w[j] * P;
+        }
+        double pn = (q->baffle ? pf[0] - pf[1] : pf[0]) + lp;
+        if (pmean)
+            pmean[n] = pn;
+        if (q->load == LOAD_CONSISTENT)
+            fnode[n] = 0, pnode[n] = pn;
+        else
+            fnode[n] = q->area * pn, pnode[n] = 0;
+    }
+}
+
+/* The fluid's top above the face of plate q on one side (tank frame, at rest): the highest
+ * fluid particle within two spacings of the face, plus l0 / 2; -inf when dry. */
+static double fluid_top(const couple *cp, const cplate *q, const mps_sys *s, int side)
+{
+    double top = -INFINITY;
+    int a = q->ms->axis;
+    for (int i = 0; i < s->np; i++) {
+        if (s->type[i] != PT_FLUID)
+            continue;
+        const double *X = &s->X0[3 * i]; /* fluid X0 is the model position: the rest state */
+        double dn = X[a] - q->face;
+        if (fabs(dn) > 2 * cp->l0 || (q->baffle && (dn < 0) != (side == 0)))
+            continue;
+        top = fmax(top, X[1] + 0.5 * cp->l0);
+    }
+    return top;
+}
+
+mf_status couple_static(couple *cp, const mps_sys *s, mf_err *e)
+{
+    for (int k = 0; k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        if (q->ms->initial != STRUCT_STATIC)
+            continue;
+        double top[2] = {fluid_top(cp, q, s, 0), fluid_top(cp, q, s, 1)};
+        for (int n = 0; n < q->nn; n++) {
+            double y = q->ms->node[3 * n + 1], p[2];
+            for (int sd = 0; sd < 2; sd++)
+                p[sd] = isfinite(top[sd]) && top[sd] > y ? cp->rho * cp->g * (top[sd] - y) : 0;
+            double pn = (q->baffle ? p[0] - p[1] : p[0]) + q->ms->load_pressure;
+            q->fn[n] = q->load == LOAD_CONSISTENT ? 0 : q->area * pn;
+            q->pn[n] = q->load == LOAD_CONSISTENT ? pn : 0;
+        }
+        MF_CHECK(e, plate_static(q->pl, q->fn, q->pn, e));
+    }
+    update_offsets(cp);
+    return MF_OK;
+}
+
+mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, long step, double vfluid, mf_err *e)
+{
+    for (int k = 0; k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        couple_loads(cp, k, s, mo, t_new, q->fn, q->pn, q->pm);
+        mf_status st = plate_step(q->pl, q->fn, q->pn, e);
+        if (st)
+            return MF_ERR(e, st, "structure %s at step %ld (t = %.6g s): %s", q->ms->name, step, t_new, e->msg);
+    }
+    update_offsets(cp);
+    for (int k = 0; k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        const model_structure *p = q->ms;
+        double ek, es;
+        plate_energy(q->pl, &ek, &es);
+        double en = ek + es, span = cp->dim == 3 ? fmin(p->lu, p->lv) : p->lu, wm = 0, vm = 0;
+        int nw = 0, nv = 0;
+        for (int n = 0; n < q->nn; n++) {
+            if (!(fabs(q->w[n]) <= wm)) /* NaN included */
+                wm = fabs(q->w[n]), nw = n;
+            if (!(fabs(q->wd[n]) <= vm))
+                vm = fabs(q->wd[n]), nv = n;
+        }
+        double vlim = COUPLE_VMAX_FACTOR * fmax(vfluid, sqrt(cp->g * cp->height));
+        if (!(vm <= vlim))
+            return MF_ERR(e, MF_ENUM,
+                          "structure %s diverged at step %ld (t = %.6g s): its node %d moves at %.3g m/s, more than %g times "
+                          "the fastest fluid (%.3g m/s) or sqrt(g H) = %.3g m/s: the staggered coupling is unstable (the "
+                          "added-mass effect of a light wall)",
+                          p->name, step, t_new, nv, vm, COUPLE_VMAX_FACTOR, vfluid, sqrt(cp->g * cp->height));
+        if (!isfinite(en) || !(wm <= COUPLE_WMAX_FRACTION * span))
+            return MF_ERR(e, MF_ENUM,
+                          "structure %s diverged at step %ld (t = %.6g s): deflection %.3g m at node %d, more than %g of "
+                          "its %g m span (energy %.3g J): unstable coupling or a load beyond small-deflection theory",
+                          p->name, step, t_new, wm, nw, COUPLE_WMAX_FRACTION, span, en);
+        q->grow = en > COUPLE_GROWTH * q->e_prev && en > 1e-12 ? q->grow + 1 : 0;
+        if (q->grow >= COUPLE_GROWTH_STEPS)
+            return MF_ERR(e, MF_ENUM,
+                          "structure %s: coupled energy grew by more than %g per step for %d steps, to %.3g J at step %ld "
+                          "(t = %.6g s): the staggered coupling is unstable (the added-mass effect of a light wall)",
+                          p->name, COUPLE_GROWTH, COUPLE_GROWTH_STEPS, en, step, t_new);
+        q->e_prev = en;
+    }
+    return MF_OK;
+}
+
+static int plate_of(const couple *cp, int sidx)
+{
+    for (int k = 0; cp && k < cp->nplate; k++)
+        if (cp->p[k].sidx == sidx)
+            return k;
+    return -1;
+}
+
+double couple_deflection_at(const couple *cp, int sidx, const double X[3])
+{
+    int k = plate_of(cp, sidx);
+    return k < 0 ? 0 : couple_interp_w(cp->p[k].ms, cp->dim, cp->p[k].w, X);
+}
+
+void couple_probe_point(const couple *cp, const double X[3], double out[3])
+{
+    memcpy(out, X, 3 * sizeof *out);
+    for (int k = 0; cp && k < cp->nplate; k++) {
+        const model_structure *p = cp->p[k].ms;
+        int a = p->axis, in = !cp->p[k].baffle && fabs(X[a] - p->origin[a]) < 1e-9;
+        for (int b = 0; b < cp->dim && in; b++)
+            if (b != a)
+                in = X[b] >= p->origin[b] - 1e-9 && X[b] <= p->origin[b] + (b == p->uaxis ? p->lu : p->lv) + 1e-9;
+        if (in) {
+            out[a] += p->normal_sign * couple_interp_w(p, cp->dim, cp->p[k].w, X);
+            return;
+        }
+    }
+}
+
+double couple_wmax(const couple *cp, int k)
+{
+    return cp->p[k].wmax;
+}
+
+double couple_energy(const couple *cp, int k)
+{
+    double ek, es;
+    plate_energy(cp->p[k].pl, &ek, &es);
+    return ek + es;
+}
+
+const char *couple_name(const couple *cp, int k)
+{
+    return cp->p[k].ms->name;
+}
+
+int couple_structure(const couple *cp, int k)
+{
+    return cp->p[k].sidx;
+}
+
+const double *couple_nodal_pressure(const couple *cp, int k)
+{
+    return cp->p[k].pm;
+}
+
+const double *couple_nodal_deflection(const couple *cp, int k)
+{
+    return cp->p[k].w;
+}
+
+#define WATCH 3 /* wmax, e_prev, grow */
+
+size_t couple_state_len(const couple *cp)
+{
+    size_t n = 0;
+    for (int k = 0; cp && k < cp->nplate; k++)
+        n += plate_state_len(cp->p[k].pl) + WATCH;
+    return n;
+}
+
+void couple_get_state(const couple *cp, double *buf)
+{
+    for (int k = 0; k < cp->nplate; k++) {
+        const cplate *q = &cp->p[k];
+        size_t nd = plate_state_len(q->pl) / 3;
+        plate_get_state(q->pl, buf, buf + nd, buf + 2 * nd);
+        buf += 3 * nd;
+        *buf++ = q->wmax, *buf++ = q->e_prev, *buf++ = q->grow;
+    }
+}
+
+mf_status couple_set_state(couple *cp, const double *buf, size_t n, mf_err *e)
+{
+    if (n != couple_state_len(cp))
+        return MF_ERR(e, MF_EINPUT, "checkpoint holds %zu structure values, the model's structures need %zu", n,
+                      couple_state_len(cp));
+    for (int k = 0; k < cp->nplate; k++) {
+        cplate *q = &cp->p[k];
+        size_t nd = plate_state_len(q->pl) / 3;
+        MF_CHECK(e, plate_set_state(q->pl, buf, buf + nd, buf + 2 * nd, e));
+        buf += 3 * nd;
+        q->wmax = buf[0], q->e_prev = buf[1], q->grow = buf[2];
+        buf += WATCH;
+        if (!(q->wmax >= 0) || !(q->e_prev >= 0) || !(q->grow >= 0 && q->grow <= COUPLE_GROWTH_STEPS))
+            return MF_ERR(e, MF_EINPUT, "checkpoint: structure %s has a corrupt stability watch", q->ms->name);
+    }
+    update_offsets(cp);
+    return MF_OK;
+}
+
+void couple_snapshot(const couple *cp, int k, const double R[9], const double d[3], const double a[3], double *xn,
+                     double *wd, double *mom, double *work)
+{
+    const cplate *q = &cp->p[k];
+    const model_structure *p = q->ms;
+    int nn = q->nn;
+    for (int n = 0; n < nn; n++) {
+        double X[3];
+        memcpy(X, &p->node[3 * n], sizeof X);
+        X[p->axis] += p->normal_sign * q->w[n];
+        motion_to_earth(R, d, a, X, &xn[3 * n]);
+    }
+    memcpy(wd, q->wd, (size_t)nn * sizeof *wd);
+    plate_moments(q->pl, work, work + nn, work + 2 * nn);
+    for (int n = 0; n < nn; n++)
+        for (int c = 0; c < 3; c++)
+            mom[3 * n + c] = cp->dim == 3 || c == 0 ? work[c * nn + n] : 0.0;
+}
+
+const model_structure *couple_model_structure(const couple *cp, int k)
+{
+    return cp->p[k].ms;
+}

@@ -1,0 +1,82 @@
+# test_couple.sh - the coupled fluid-structure run (solver/couple.h) on cases/fsi_static2d.spec:
+# a 2-D water column at rest against a clamped elastic wall.
+#  - the static start (initial = static) is the beam's static deflection under rho g (h - y):
+#    against the clamped-clamped Euler-Bernoulli beam's Green's function integrated over the
+#    triangular load (values below: 0.12201, 0.18264, 0.08457 mm at y = 0.05, 0.10, 0.15 m), 0.5 %;
+#  - from rest the coupled run holds (no NaN, no wall-limit correction, none escaped) and its
+#    mean deflection is reported against the static one (the 2 % check of issue 14 needs the
+#    2 s settling of make verify);
+#  - a light wall (1800 kg/m^3, the paper's 7.2 kg/m^2 class) makes the staggered scheme unstable:
+#    the run must stop, exit 1, naming the structure, the step and the added-mass effect;
+#  - stopped and resumed, and killed with SIGKILL and resumed, a coupled run ends bitwise like an
+#    uninterrupted one (the plates' state is in the checkpoint).
+. tests/lib.sh
+S=$BIN/mpsfem-solver
+C=cases/fsi_static2d.spec
+$BIN/mpsfem-pre $C -o "$TMP/fs.h5" -q
+$BIN/mpsfem-pre $C -o "$TMP/fss.h5" -q --set structure.right.initial=static 2>/dev/null ||
+    { sed 's/^initial = rest/initial = static/' $C > "$TMP/fss.spec" && $BIN/mpsfem-pre "$TMP/fss.spec" -o "$TMP/fss.h5" -q; }
+sed -e "s/^density = 50000 .*/density = 1800/" -e "s/^load_source = .*/load_source = wall/" $C > "$TMP/light.spec"
+$BIN/mpsfem-pre "$TMP/light.spec" -o "$TMP/light.h5" -q
+
+# static start
+$S "$TMP/fss.h5" -o "$TMP/st" -q -t 1 --set time.end=0 2>"$TMP/st.err" || ko "static start" "$(cat "$TMP/st.err")"
+$BIN/mpsfem-post probes "$TMP/st" -o "$TMP/st.csv" >/dev/null
+awk -F, 'NR == 2 { split("0.12201e-3 0.18264e-3 0.08457e-3", r, " "); bad = 0
+    for (k = 1; k <= 3; k++) { e = $(k + 1) / r[k] - 1; printf "# static start at probe %d: %.6g m, %+.3f %% against the beam solution\n", k, $(k + 1), 100 * e
+        if (!(e < 0.005 && e > -0.005)) bad = 1 }
+    exit bad }' "$TMP/st.csv" && ok "static start = the beam's static deflection under rho g (h - y) within 0.5 %" ||
+    ko "static start = the beam's static deflection under rho g (h - y) within 0.5 %" "$(cat "$TMP/st.csv")"
+
+# from rest: stable, clean, the mean deflection reported
+$S "$TMP/fs.h5" -o "$TMP/rest" -q -t 1 --set time.end=0.2 2>"$TMP/rest.err" || ko "coupled run from rest" "$(cat "$TMP/rest.err")"
+awk -F' = ' '$1 == "status" { s = $2 } $1 == "wall_corrections" { c = $2 } $1 == "escaped" { x = $2 }
+    END { exit !(s == "ok" && c == 0 && x == 0) }' "$TMP/rest/summary.txt" && ok "coupled run from rest: status ok, no wall-limit correction, none escaped" ||
+    ko "coupled run from rest: status ok, no wall-limit correction, none escaped" "$(cat "$TMP/rest/summary.txt")"
+$BIN/mpsfem-post probes "$TMP/rest" -o "$TMP/rest.csv" >/dev/null
+paste -d, "$TMP/rest.csv" /dev/null | awk -F, -v s="$(sed -n 2p "$TMP/st.csv")" 'BEGIN { split(s, st, ",") }
+    NR > 1 && $1 >= 0.1 { n++; for (k = 2; k <= 4; k++) m[k] += $k }
+    END { for (k = 2; k <= 4; k++) printf "# mean deflection 0.1-0.2 s at probe %d: %+.2f %% from the static one\n", k - 1, 100 * (m[k] / n / st[k] - 1) }'
+
+# the light wall: the instability is detected, not run through
+$S "$TMP/light.h5" -o "$TMP/light" -q -t 1 --set time.end=0.05 2>"$TMP/light.err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "structure right .*step [0-9]* (t = .*unstable (the added-mass effect" "$TMP/light.err" &&
+    ok "light wall: the unstable coupling stops the run (exit 1) naming structure, step and cause" ||
+    ko "light wall: the unstable coupling stops the run (exit 1) naming structure, step and cause" "exit $rc: $(cat "$TMP/light.err")"
+grep -q '^status = failed$' "$TMP/light/summary.txt" && ok "light wall: summary says failed" || ko "light wall: summary says failed" "$(cat "$TMP/light/summary.txt")"
+
+# restart and SIGKILL
+K="--set time.end=0.04 --set time.output_interval=1e-4 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=7"
+t0=$(date +%s%N)
+$S "$TMP/fs.h5" -o "$TMP/ref" -q -t 1 $K 2>"$TMP/ref.err" || ko "restart reference" "$(cat "$TMP/ref.err")"
+tref=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
+grep -q '^structure_right_wmax_m = ' "$TMP/ref/summary.txt" && ok "summary reports the structure's largest deflection" ||
+    ko "summary reports the structure's largest deflection" "$(cat "$TMP/ref/summary.txt")"
+$S "$TMP/fs.h5" -o "$TMP/half" -q -t 1 $K --set time.end=0.021 2>/dev/null &&
+    $S --resume "$TMP/half" -q -t 1 --set time.end=0.04 2>"$TMP/half.err" &&
+    same "coupled: stopped at t = 0.021 s and resumed = uninterrupted" "$TMP/ref" "$TMP/half" ||
+    ko "coupled: stopped and resumed" "$(cat "$TMP/half.err")"
+kills=0 bad=0 notes=""
+for i in 1 2 3 4 5 6; do
+    d="$TMP/kill$i"
+    f=$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", (0.3 + 0.6 * rand()) * '"$tref"' }')
+    $S "$TMP/fs.h5" -o "$d" -q -t 1 $K 2>/dev/null &
+    pid=$!
+    sleep "$f"
+    kill -0 $pid 2>/dev/null && kill -KILL $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    if [ $rc -ne 137 ] || ! ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+        notes="$notes [$i: exit $rc after $f s, no kill of a checkpointed run]"
+        continue
+    fi
+    kills=$((kills + 1))
+    if ! $S --resume "$d" -q -t 1 --set time.end=0.04 2>"$d.err"; then
+        bad=$((bad + 1)) notes="$notes [$i: resume failed: $(cat "$d.err")]"
+    elif why=$(differ "$TMP/ref" "$d"); then
+        bad=$((bad + 1)) notes="$notes [$i: $why]"
+    fi
+done
+[ $bad -eq 0 ] && [ $kills -ge 4 ] && ok "coupled: SIGKILL at random moments ($kills of 6 landed after a checkpoint), every resume identical" ||
+    ko "coupled: SIGKILL at random moments, every resume identical" "$kills kills, $bad bad:$notes"
