@@ -157,12 +157,11 @@ static const char *signame(int sig)
 /* Write the checkpoint of the loop state at a step boundary, then probes.h5 from the same
  * history (so both always agree). */
 static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, const mps_sys *s, const runio_probes *pr,
-                            const couple *cp, double *sbuf, const run_stats *rs, const mps_step_stats *last, double t,
-                            long step, int snap, double next_out, double next_snap, mf_err *e)
+                            const couple *cp, double *sbuf, int ns, const run_stats *rs, const mps_step_stats *last,
+                            double t, long step, int snap, double next_out, double next_snap, mf_err *e)
 {
-    int ns = (int)couple_state_len(cp);
-    if (cp)
-        couple_get_state(cp, sbuf);
+    if (cp) /* a coupled run: the plates and the watch; a structure-only scene fills sbuf itself */
+        couple_get_state(cp, sbuf), ns = (int)couple_state_len(cp);
     ckpt_state k = {.t = t, .next_out = next_out, .next_snap = next_snap, .step = step, .snap = snap, .last = *last,
                     .steps = rs->steps, .rebuilds = rs->rebuilds, .ppe_sum = rs->ppe_sum, .dt_min = rs->dt_min,
                     .dt_max = rs->dt_max, .ppe_max = rs->ppe_max, .warnings = rs->warnings, .ppe_warn = rs->ppe_warn,
@@ -279,7 +278,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
                   (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
         if ((due || sig) && step != last_ckpt_step) {
-            st = checkpoint(o, c, x, &s, &pr, cp, sbuf, &rs, &last, t, step, snap, next_out, next_snap, e);
+            st = checkpoint(o, c, x, &s, &pr, cp, sbuf, 0, &rs, &last, t, step, snap, next_out, next_snap, e);
             if (st)
                 break;
             last_ckpt_step = step;
@@ -431,7 +430,7 @@ static void node_positions(const model_structure *p, const double *w, double *x)
 
 /* A scene with structures and no fluid: each plate under its uniform load_pressure, or in
  * free vibration from the static deflection (initial = static).  Only the FEM is run. */
-static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_case *c, mf_err *e)
+static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_case *c, run_ctx *x, mf_err *e)
 {
     int ns = m->nstruct;
     plate **pl = calloc((size_t)ns, sizeof *pl);
@@ -476,8 +475,46 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     }
     run_stats rs = {.dt_min = c->dt, .dt_max = c->dt, .wall0 = now()};
     double t = 0, next_out = 0, next_snap = 0, eps = 1e-9 * c->dt, last_print = now();
-    long step = 0;
+    long step = 0, last_ckpt_step = -1;
     int snap = 0, tty = isatty(2);
+    /* checkpoints: the plates' states one after the other, no particles (an empty system) */
+    size_t nstate = 0;
+    for (int k = 0; !st && k < ns; k++)
+        nstate += plate_state_len(pl[k]);
+    double *sbuf = malloc((nstate + 1) * sizeof *sbuf), zero[3] = {0, 0, 0};
+    signed char zc[1] = {0};
+    unsigned char zu[1] = {0};
+    int zi[1] = {0};
+    mps_sys s0;
+    memset(&s0, 0, sizeof s0);
+    s0.par.dim = m->dim;
+    s0.x = s0.v = s0.p = s0.X0 = s0.xb = zero;
+    s0.type = zc, s0.need = zu, s0.id = s0.sid = zi;
+    mps_step_stats last = {0};
+    if (!st && !sbuf)
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
+    if (!st && x->from) { /* continue at the checkpoint's step boundary */
+        const ckpt_data *d = x->from;
+        if (d->np != 0 || d->nsstate < 0 || (size_t)d->nsstate != nstate || d->nprobe != pr.nprobe)
+            st = MF_ERR(e, MF_EINPUT, "checkpoint %s holds %d particles, %d structure values and %d probes; this "
+                        "structure-only scene has 0, %zu and %d", x->rep->ckpt, d->np, d->nsstate, d->nprobe, nstate,
+                        pr.nprobe);
+        const double *b = d->sstate;
+        for (int k = 0; !st && k < ns; k++) {
+            size_t nd = plate_state_len(pl[k]) / 3;
+            st = plate_set_state(pl[k], b, b + nd, b + 2 * nd, e);
+            b += 3 * nd;
+        }
+        runio_probes_truncate(&pr, 0);
+        for (int k = 0; !st && k < d->nsamples; k++)
+            st = runio_probes_append(&pr, d->time[k], d->val + (size_t)k * (size_t)d->nprobe, e);
+        t = d->st.t, step = (long)d->st.step, snap = d->st.snap, next_out = d->st.next_out, next_snap = d->st.next_snap;
+        rs.steps = (long)d->st.steps, rs.warnings = d->st.warnings;
+        last_ckpt_step = step;
+        if (!st)
+            st = runio_write_probes(o->rundir, &pr, e);
+    }
+    double last_ckpt_wall = now();
     while (!st) {
         for (int k = 0; k < ns; k++)
             plate_deflection(pl[k], w[k]);
@@ -505,9 +542,25 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         }
         if (st || t >= c->t_end - eps)
             break;
-        if (o->stop && *o->stop) {
-            st = MF_ERR(e, MF_EINTR, "stopped by %s after step %ld (t = %.6g s); structure-only scenes write no "
-                                     "checkpoints yet: run again from the start", signame((int)*o->stop), step, t);
+        int sig = o->stop ? (int)*o->stop : 0;
+        int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
+                  (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
+        if ((due || sig) && step != last_ckpt_step) {
+            double *b = sbuf;
+            for (int k = 0; k < ns; k++) {
+                size_t nd = plate_state_len(pl[k]) / 3;
+                plate_get_state(pl[k], b, b + nd, b + 2 * nd);
+                b += 3 * nd;
+            }
+            st = checkpoint(o, c, x, &s0, &pr, NULL, sbuf, (int)nstate, &rs, &last, t, step, snap, next_out, next_snap, e);
+            if (st)
+                break;
+            last_ckpt_step = step;
+            last_ckpt_wall = now();
+        }
+        if (sig) {
+            st = MF_ERR(e, MF_EINTR, "stopped by %s after step %ld (t = %.6g s); checkpoint %s", signame(sig), step, t,
+                        x->rep->ckpt);
             break;
         }
         for (int k = 0; !st && k < ns; k++)
@@ -554,6 +607,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         if (mo)
             free(mo[k]);
     }
+    free(sbuf);
     free(wd);
     free(mo);
     free(mtmp);
@@ -785,7 +839,7 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         x.id.spec_hash = ckpt_spec_hash(resolved);
     }
     x.spec_text = resolved;
-    st = m.nfluid == 0 ? run_structures(o, &m, &c, e) : run_fluid(o, &m, &c, &x, e);
+    st = m.nfluid == 0 ? run_structures(o, &m, &c, &x, e) : run_fluid(o, &m, &c, &x, e);
 done:
     free(resolved);
     free(prev);

@@ -3,6 +3,7 @@
 # (alpha 0.002606, tests/data/clamped_plate.csv), then free vibration from that deflection: the
 # period from the centre deflection's zero crossings against lambda^2 / a^2 sqrt(D / (rho t))
 # (lambda^2 = 22.761).  Model only what the scene needs: no particles are made.
+# Checkpoints: stopped and resumed, and SIGTERM then resumed, each equal to the uninterrupted run.
 . tests/lib.sh
 $BIN/mpsfem-pre cases/plate_clamped.spec -o "$TMP/m.h5" >"$TMP/pre.out" 2>&1 || ko "preprocess" "$(cat "$TMP/pre.out")"
 grep -q "particles: 0 fluid, 0 wall, 0 dummy, 0 total" "$TMP/pre.out" && ok "no particles for a structure-only scene" \
@@ -42,3 +43,32 @@ print("# centre moments m_u %.5f, m_v %.5f N m/m; clamped strip q a^2/24 = %.5f 
 print(("PASS" if abs(m[c, 1] / strip - 1) < 0.03 and abs(m[c, 0] / (0.3 * m[c, 1]) - 1) < 0.03 else "FAIL") + " plate moments in the snapshot")
 print(("PASS" if v.shape == (663,) and abs(v).max() == 0 else "FAIL") + " plate velocity in the snapshot (zero at the static start)")
 PY
+# structure-only scenes checkpoint like the others: stopped at 0.1 s and resumed, and stopped by
+# SIGTERM (exit 4, a checkpoint written) and resumed, each ends bitwise like the uninterrupted run
+K="--set time.snapshot_interval=0.05 --set time.checkpoint_steps=250 --quiet"
+$BIN/mpsfem-solver "$TMP/m.h5" -o "$TMP/ref" $K 2>/dev/null
+$BIN/mpsfem-solver "$TMP/m.h5" -o "$TMP/half" $K --set time.end=0.1 2>/dev/null &&
+    $BIN/mpsfem-solver --resume "$TMP/half" --quiet --set time.end=0.2 2>"$TMP/half.err" &&
+    same "structure-only: stopped at t = 0.1 s and resumed = uninterrupted" "$TMP/ref" "$TMP/half" ||
+    ko "structure-only: stopped and resumed" "$(cat "$TMP/half.err")"
+tries=0 rc=0
+while [ $tries -lt 6 ]; do
+    rm -rf "$TMP/term"
+    $BIN/mpsfem-solver "$TMP/m.h5" -o "$TMP/term" $K --set time.checkpoint_steps=0 --set time.end=1 2>"$TMP/term.err" &
+    pid=$!
+    sleep 0.3
+    kill -TERM $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    [ $rc -eq 4 ] && break
+    tries=$((tries + 1))
+done
+if [ $rc -eq 4 ] && ls "$TMP"/term/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+    ok "structure-only: SIGTERM writes a checkpoint (exit 4)"
+    $BIN/mpsfem-solver "$TMP/m.h5" -o "$TMP/ref5" $K --set time.checkpoint_steps=0 --set time.end=1 2>/dev/null
+    $BIN/mpsfem-solver --resume "$TMP/term" --quiet --set time.end=1 2>"$TMP/term.rerr" &&
+        same "structure-only: SIGTERM, resumed = uninterrupted" "$TMP/ref5" "$TMP/term" ||
+        ko "structure-only: SIGTERM, resumed" "$(cat "$TMP/term.rerr")"
+else
+    ko "structure-only: SIGTERM writes a checkpoint (exit 4)" "exit $rc: $(cat "$TMP/term.err")"
+fi
