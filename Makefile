@@ -95,9 +95,9 @@ bench: all
 	@sh scripts/bench.sh
 
 # the fluid checks of `make test` plus what is only reported: the paper's scheme on the deep
-# tank, the shallow tank
+# tank, the shallow tank; then the coupled static equilibria over a settled window
 verify: all
-	@sh scripts/verify_fluid.sh
+	@sh scripts/verify_fluid.sh; a=$$?; sh scripts/verify_couple.sh; b=$$?; [ $$a -eq 0 ] && [ $$b -eq 0 ]
 
 docs: $(BIN)/mpsfem-pre
 	@sh scripts/gen_docs.sh

@@ -24,3 +24,19 @@ differ() {
 same() { # name dirA dirB
     why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
 }
+# equilibrium name static.csv run.csv t0 t1 tol: the mean of every displacement probe of
+# run.csv (mpsfem-post probes) over t0 <= t <= t1 against its value in static.csv's first row
+# (a run of the same case with initial = static and end = 0); PASS when every one is within tol
+# (relative), each printed as a "# " line
+equilibrium() {
+    awk -F, -v t0="$4" -v t1="$5" -v tol="$6" -v name="$1" '
+        FNR == 1 { for (k = 2; k <= NF; k++) h[k] = $k; nf = NF; next }
+        NR == FNR { if (!got) for (k = 2; k <= NF; k++) st[k] = $k; got = 1; next }
+        $1 >= t0 && $1 <= t1 { n++; for (k = 2; k <= NF; k++) m[k] += $k }
+        END { bad = n == 0
+            for (k = 2; k <= nf; k++) { if (h[k] !~ /_m$/ || st[k] == 0) continue
+                e = m[k] / n / st[k] - 1
+                printf "# %s: %s mean over %g..%g s %.6g m, static %.6g m: %+.2f %%\n", name, h[k], t0, t1, m[k] / n, st[k], 100 * e
+                if (!(e <= tol && e >= -tol)) bad = 1 }
+            print (bad ? "FAIL " : "PASS ") name ": settles to the static deflection within " 100 * tol " %" (bad ? ": see above" : "") }' "$2" "$3"
+}

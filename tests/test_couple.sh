@@ -80,3 +80,32 @@ for i in 1 2 3 4 5 6; do
 done
 [ $bad -eq 0 ] && [ $kills -ge 4 ] && ok "coupled: SIGKILL at random moments ($kills of 6 landed after a checkpoint), every resume identical" ||
     ko "coupled: SIGKILL at random moments, every resume identical" "$kills kills, $bad bad:$notes"
+
+# short coupled runs of the paper's tanks at E = 20 MPa, the softest walls: 2-D at its shipped
+# spacing (0.05 s, the hydrostatic release and the roll's start) and 3-D at l0 = 0.02 m (0.03 s).
+# Bounded energy: released from rest under a load that barely changes, a wall's energy stays
+# near the work the load can do: a step response peaks at twice the static deflection w_s and
+# 4 U_s (U_s the strain energy of the static start, from a run with initial = static and end =
+# 0); with room for the fluid's pressure swings, the largest deflection must stay below 2.5 w_s
+# and the energy below 2.5^2 U_s.
+tankrun() { # name case sets...
+    n=$1 cs=$2; shift 2
+    $BIN/mpsfem-pre "$cs" -o "$TMP/$n.h5" -q "$@" &&
+        sed 's/^edges = .*/&\ninitial = static/' "$cs" > "$TMP/${n}s.spec" && cp "$(dirname "$cs")"/*.csv "$TMP/" 2>/dev/null
+    $BIN/mpsfem-pre "$TMP/${n}s.spec" -o "$TMP/${n}s.h5" -q "$@"
+    $S "$TMP/${n}s.h5" -o "$TMP/${n}s" -q -t 1 --set time.end=0 2>"$TMP/$n.err" || ko "$n: static start" "$(cat "$TMP/$n.err")"
+    $S "$TMP/$n.h5" -o "$TMP/$n" -q -t 1 --set time.end=$T --set time.snapshot_interval=0 --set time.checkpoint_steps=0 \
+        2>"$TMP/$n.err" || ko "$n: coupled run" "$(cat "$TMP/$n.err")"
+    awk -F' = ' -v name="$n" '
+        NR == FNR { if ($1 ~ /^structure_.*_energy_J$/) us[$1] = $2; if ($1 ~ /^structure_.*_wmax_m$/) ws[$1] = $2; next }
+        $1 == "status" { s = $2 } $1 == "wall_corrections" { c = $2 } $1 == "escaped" { x = $2 }
+        $1 ~ /^structure_.*_energy_J$/ { e[$1] = $2 } $1 ~ /^structure_.*_wmax_m$/ { w[$1] = $2 }
+        END { bad = !(s == "ok" && c == 0 && x == 0)
+            printf "# %s: status %s, %d wall corrections, %d escaped\n", name, s, c, x
+            for (k in us) { printf "# %s: %s %.4g J, 6.25 U_s %.4g J\n", name, k, e[k], 6.25 * us[k]; if (!(e[k] <= 6.25 * us[k])) bad = 1 }
+            for (k in ws) { printf "# %s: %s %.4g m, static %.4g m\n", name, k, w[k], ws[k]; if (!(w[k] <= 2.5 * ws[k])) bad = 1 }
+            print (bad ? "FAIL " : "PASS ") name ": no NaN, no wall-limit correction, none escaped, bounded energy" }' \
+        "$TMP/${n}s/summary.txt" "$TMP/$n/summary.txt"
+}
+T=0.05 tankrun tank2d_e20 cases/tank2d_e20.spec
+T=0.03 tankrun tank3d_e20 cases/tank3d_e20.spec --set fluid.spacing=0.02
