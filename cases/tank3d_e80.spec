@@ -109,4 +109,4 @@ surface_threshold = 0.9    # paper eq. 10
 gradient = sum             # paper eq. 4; = -(divergence)^T, so the projection is energy-stable (issue 3)
 hydrostatic_split = 2      # l0 (issue 3): with the paper's scheme alone the 3-D tank needed 77,720 wall-limit
 shifting = 0.02            # corrections in its first roll period at l0 = 0.01 (pressures to -43 kPa); with the
-                           # split and shifting, 10 over two periods (cases/README.md, "Session 6")
+                           # split and shifting, 10 over two periods (cases/README.md, "MPS choices in the shipped cases")

@@ -447,12 +447,15 @@ mf_status couple_static(couple *cp, const mps_sys *s, mf_err *e)
     return MF_OK;
 }
 
-mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, long step, double vfluid, mf_err *e)
+mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, double dt, long step, double vfluid,
+                      mf_err *e)
 {
     for (int k = 0; k < cp->nplate; k++) {
         cplate *q = &cp->p[k];
         couple_loads(cp, k, s, mo, t_new, q->fn, q->pn, q->pm);
-        mf_status st = plate_step(q->pl, q->fn, q->pn, e);
+        mf_status st = plate_set_dt(q->pl, dt, e); /* an adaptive step: Keff refactored when dt changes */
+        if (!st)
+            st = plate_step(q->pl, q->fn, q->pn, e);
         if (st)
             return MF_ERR(e, st, "structure %s at step %ld (t = %.6g s): %s", q->ms->name, step, t_new, e->msg);
     }
@@ -612,6 +615,11 @@ void couple_snapshot(const couple *cp, int k, const double R[9], const double d[
     for (int n = 0; n < nn; n++)
         for (int c = 0; c < 3; c++)
             mom[3 * n + c] = cp->dim == 3 || c == 0 ? work[c * nn + n] : 0.0;
+}
+
+int couple_nfactor(const couple *cp, int k)
+{
+    return plate_nfactor(cp->p[k].pl);
 }
 
 const model_structure *couple_model_structure(const couple *cp, int k)

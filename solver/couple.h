@@ -29,7 +29,8 @@
  * at the tank's pose at t + dt plus the deflection and velocity of the structure at t; its
  * wall pressures at t + dt give the loads; the structure steps to t + dt under them
  * (plate_step: Newmark, load at t + dt); the particle offsets are updated.  Nothing is redone,
- * so no state has to be saved and restored within a step.
+ * so no state has to be saved and restored within a step.  With an adaptive fluid step each
+ * change of dt refactors the plates' Keff (plate_set_dt; a few ms on the 50 x 12 wall).
  *
  * Stability: the walls are light against the water they carry (7.2 kg/m^2 of plate against
  * about 100 kg/m^2 of added mass), the case where staggered coupling can go unstable (the
@@ -60,8 +61,8 @@
 
 typedef struct couple couple;
 
-/* Coupling of every elastic structure of model m (kinds wall and baffle) with time step dt
- * (fixed: Keff is factored for it).  Builds the plates and the interpolation stencils from
+/* Coupling of every elastic structure of model m (kinds wall and baffle), Keff factored for the
+ * first time step dt (couple_step refactors it when an adaptive step changes).  Builds the plates and the interpolation stencils from
  * the rest positions; MF_EINPUT naming the structure and node when a node has no wall particle
  * within the radius or a particle no node.  *out = NULL when m has no elastic structure. */
 mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **out, mf_err *e);
@@ -88,8 +89,10 @@ mf_status couple_static(couple *cp, const mps_sys *s, mf_err *e);
 /* The structural half of a coupled step: loads from s's pressures at t + dt, one plate_step
  * per structure, new particle offsets; the stability watch.  step and t + dt name the step in
  * a failure.  MF_ENUM when a structure goes unstable. */
-mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, long step, double vfluid,
+mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, double dt, long step, double vfluid,
                       mf_err *e);
+/* Keff factorisations of plate k so far (1, plus one per change of an adaptive step). */
+int couple_nfactor(const couple *cp, int k);
 
 /* Deflection (m, along the outward normal) of model structure sidx at tank-frame point X (bilinear /
  * linear in the element holding it), for displacement probes. */

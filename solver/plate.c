@@ -41,6 +41,7 @@ struct plate {
     int nnodes, ndof, nfree;
     int *fmap;                /* [ndof] index of each dof among the free dofs, -1 if constrained */
     double Ke[256], Me[256], Pe[64]; /* element stiffness, mass, load matrices (beams: 4x4, 4x2) */
+    double dt;                /* the step Keff is factored for */
     double a0, a1, a2, a3, a4, a5, a6, a7; /* Newmark constants, docs/method.md section 2 */
     double *y, *v, *a;        /* [nfree] displacement, velocity, acceleration */
     double *F;                /* [ndof] load workspace */
@@ -385,12 +386,13 @@ static double dof_value(const plate *p, const double *red, int i)
 
 /* ---- public interface ---- */
 
-mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
+/* Newmark constants for the step dt, and Keff = K + a0 M + a1 (r1 M + r2 K) factored: fresh
+ * (analyze + factorize) when there is no factor yet, else numerically only, on the same
+ * symbolic analysis (Keff's pattern never changes). */
+static mf_status newmark_factor(plate *p, double dt, mf_err *e)
 {
-    plate *p;
-    *out = NULL;
-    MF_CHECK(e, build(d, &dt, &p, e));
     const double beta = 0.25, gamma = 0.5;
+    p->dt = dt;
     p->a0 = 1.0 / (beta * dt * dt);
     p->a1 = gamma / (beta * dt);
     p->a2 = 1.0 / (beta * dt);
@@ -399,13 +401,29 @@ mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
     p->a5 = dt / 2.0 * (gamma / beta - 2.0);
     p->a6 = dt * (1.0 - gamma);
     p->a7 = gamma * dt;
-    /* Keff = K + a0 M + a1 (r1 M + r2 K) */
-    double r1 = d->rayleigh_a1, r2 = d->rayleigh_a2;
+    double r1 = p->d.rayleigh_a1, r2 = p->d.rayleigh_a2;
     double alpha[2] = {1.0 + p->a1 * r2, 0.0}, betam[2] = {p->a0 + p->a1 * r1, 0.0};
     cholmod_sparse *Keff = cholmod_add(p->K, p->M, alpha, betam, 1, 1, &p->c);
-    mf_status st = Keff ? factor(p, Keff, &p->Leff, "effective stiffness Keff", &p->nfactor, e)
-                        : chol_fail(p, "forming Keff", e);
+    if (!Keff)
+        return chol_fail(p, "forming Keff", e);
+    mf_status st;
+    if (!p->Leff) {
+        st = factor(p, Keff, &p->Leff, "effective stiffness Keff", &p->nfactor, e);
+    } else {
+        int ok = cholmod_factorize(Keff, p->Leff, &p->c);
+        p->nfactor++;
+        st = ok && p->c.status == CHOLMOD_OK ? MF_OK : chol_fail(p, "refactoring Keff", e);
+    }
     cholmod_free_sparse(&Keff, &p->c);
+    return st;
+}
+
+mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
+{
+    plate *p;
+    *out = NULL;
+    MF_CHECK(e, build(d, &dt, &p, e));
+    mf_status st = newmark_factor(p, dt, e);
     if (st != MF_OK) {
         plate_free(&p);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
@@ -413,6 +431,17 @@ mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e)
     *out = p;
     return MF_OK;
 }
+
+mf_status plate_set_dt(plate *p, double dt, mf_err *e)
+{
+    if (dt == p->dt)
+        return MF_OK;
+    if (!(isfinite(dt) && dt > 0))
+        return MF_ERR(e, MF_EINPUT, "plate time step %g s (need > 0)", dt);
+    return newmark_factor(p, dt, e);
+}
+
+double plate_dt(const plate *p) { return p->dt; }
 
 void plate_free(plate **pp)
 {

@@ -48,6 +48,13 @@ double plate_rigidity(const plate_desc *d);
  * and factor Keff = K + a0 M + a1 C for the time step dt (s) once.  State starts at rest. */
 mf_status plate_new(const plate_desc *d, double dt, plate **out, mf_err *e);
 
+/* A new time step for the plates of a run whose step adapts: the Newmark constants for dt and
+ * Keff refactored (numerically, on the same symbolic analysis; counted by plate_nfactor).
+ * Nothing is done when dt equals the current step.  The state carries over: Newmark's update
+ * reads only y, y', y'' and the constants of the step being taken. */
+mf_status plate_set_dt(plate *p, double dt, mf_err *e);
+double plate_dt(const plate *p);
+
 /* Free the plate and clear the pointer; NULL and *p == NULL are fine. */
 void plate_free(plate **p);
 

@@ -308,7 +308,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         }
         st = mps_step(&s, &mo, t, dt, &last, e);
         if (!st && cp) { /* the structural half: loads at t + dt, plate steps, wall offsets */
-            st = couple_step(cp, &s, &mo, t + dt, step + 1, last.vmax, e);
+            st = couple_step(cp, &s, &mo, t + dt, dt, step + 1, last.vmax, e);
             if (st)
                 break;
         }
@@ -372,8 +372,9 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
     char extra[4096] = "";
     for (int k = 0; k < npl; k++) /* each structure's largest deflection and its energy now */
-        snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\n",
-                 couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k));
+        snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\nstructure_%s_factorizations = %d\n",
+                 couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k), couple_name(cp, k),
+                 couple_nfactor(cp, k));
     if (!st2)
         st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, s.np, m->nfluid,
                             s.nescaped, extra, &e2);
@@ -790,16 +791,6 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
     }
     if (st) {
         spec_print_errors(&s, "mpsfem-solver");
-        goto done;
-    }
-    int nelastic = 0;
-    for (int k = 0; k < m.nstruct; k++)
-        nelastic += m.st[k].kind == CASE_WALL || m.st[k].kind == CASE_BAFFLE;
-    if (nelastic > 0 && m.nfluid > 0 && c.adaptive) {
-        st = MF_ERR(e, MF_EINPUT,
-                    "%s couples elastic structures with the fluid: that needs a fixed time step (time.adaptive = no; "
-                    "the plates' Newmark matrix is factored for one dt)",
-                    model);
         goto done;
     }
     resolved = spec_resolved_text(&s);

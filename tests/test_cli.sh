@@ -129,15 +129,15 @@ n=$(ls "$TMP/again/snap" | wc -l)
 [ "$n" -eq 3 ] && ok "a fresh run deletes an earlier run's snapshots" || ko "a fresh run deletes an earlier run's snapshots" "$n files: $(ls "$TMP/again/snap")"
 
 # a refused run leaves the run folder it points at untouched: a finished run with checkpoints,
-# then a run the solver refuses (elastic walls coupled to the fluid with an adaptive step) with -o at it: exit 2 with
+# then a run the solver refuses (a run-time override out of range) with -o at it: exit 2 with
 # the reason, spec.txt, checkpoints, snapshots, probes and summary unchanged, and the folder
 # still resumes
 $BIN/mpsfem-pre cases/tank2d_e20.spec -o "$TMP/e20.h5" -q
 $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/done" --quiet --set time.end=0.02 --set time.checkpoint_steps=50 \
     --set time.snapshot_interval=0.005 2>"$TMP/err"
 (cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.before"
-$BIN/mpsfem-solver "$TMP/e20.h5" -o "$TMP/done" --quiet --set time.adaptive=yes 2>"$TMP/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "^mpsfem-solver: error: .*e20.h5 couples elastic structures with the fluid: that needs a fixed time step" "$TMP/err" \
+$BIN/mpsfem-solver "$TMP/e20.h5" -o "$TMP/done" --quiet --set time.end=-1 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "time.end" "$TMP/err" \
     && ok "a refused scene exits 2 naming the reason" || ko "a refused scene exits 2 naming the reason" "rc $rc: $(cat "$TMP/err")"
 (cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.after"
 nck=$(ls "$TMP/done/ckpt" | wc -l)

@@ -666,6 +666,47 @@ static void test_restart(void)
     plate_free(&r);
 }
 
+/* A changed time step (plate_set_dt, the coupling with an adaptive fluid step): refactoring
+ * Keff numerically on the old symbolic analysis gives bitwise what a plate made for the new dt
+ * gives from the same state; the same dt again refactors nothing; each change is counted. */
+static void test_set_dt(void)
+{
+    plate_desc d = clamped(50, 12, 0.5, 0.12);
+    d.rayleigh_a1 = 0.0128;
+    d.rayleigh_a2 = 5.01e-7;
+    plate *p = new_plate(&d, 1e-4), *r = new_plate(&d, 2.5e-4);
+    if (!p || !r) {
+        plate_free(&p);
+        plate_free(&r);
+        return;
+    }
+    mf_err e;
+    mf_err_clear(&e);
+    int nn = plate_nnodes(p), nd = plate_ndof(p);
+    double *pn = malloc((size_t)nn * sizeof *pn), *st = malloc(3 * (size_t)nd * sizeof *st);
+    double *w1 = malloc((size_t)nn * sizeof *w1), *w2 = malloc((size_t)nn * sizeof *w2);
+    int bad = run_steps(p, 0, 100, pn);
+    plate_get_state(p, st, st + nd, st + 2 * nd);
+    bad = bad || failed(plate_set_dt(p, 2.5e-4, &e), "plate_set_dt", &e) ||
+          failed(plate_set_dt(p, 2.5e-4, &e), "plate_set_dt", &e) || run_steps(p, 100, 140, pn);
+    bad = bad || failed(plate_set_state(r, st, st + nd, st + 2 * nd, &e), "plate_set_state", &e) ||
+          run_steps(r, 100, 140, pn);
+    plate_deflection(p, w1);
+    plate_deflection(r, w2);
+    TL_CHECK(!bad && memcmp(w1, w2, (size_t)nn * sizeof *w1) == 0,
+             "set_dt: the refactored step equals a plate made for the new dt, bitwise", "they differ");
+    TL_CHECK(plate_nfactor(p) == 2 && plate_dt(p) == 2.5e-4, "set_dt: one refactorisation per change, none for the same dt",
+             "nfactor %d, dt %g", plate_nfactor(p), plate_dt(p));
+    mf_status s = plate_set_dt(p, -1, &e);
+    TL_CHECK(s == MF_EINPUT, "set_dt rejects a step <= 0", "status %d", s);
+    free(pn);
+    free(st);
+    free(w1);
+    free(w2);
+    plate_free(&p);
+    plate_free(&r);
+}
+
 /* ---- bad input (check 8) ---- */
 
 /* plate_new must fail with MF_EINPUT, clear *out, and name every part in parts. */
@@ -735,6 +776,7 @@ int main(void)
     test_vibration();
     test_long_run();
     test_restart();
+    test_set_dt();
     test_bad_input();
     return tl_finish();
 }
