@@ -137,7 +137,7 @@ $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/done" --quiet --set time.end=0.02 --set 
     --set time.snapshot_interval=0.005 2>"$TMP/err"
 (cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.before"
 $BIN/mpsfem-solver "$TMP/e20.h5" -o "$TMP/done" --quiet --set time.end=-1 2>"$TMP/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "time.end" "$TMP/err" \
+[ $rc -eq 2 ] && grep -q "\[time\] end: expected a real number" "$TMP/err" \
     && ok "a refused scene exits 2 naming the reason" || ko "a refused scene exits 2 naming the reason" "rc $rc: $(cat "$TMP/err")"
 (cd "$TMP/done" && find . -type f | sort | xargs md5sum) >"$TMP/done.after"
 nck=$(ls "$TMP/done/ckpt" | wc -l)
