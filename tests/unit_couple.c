@@ -186,6 +186,18 @@ static void deflection_checks(void)
             break;
         }
         mps_place_walls(&x.s, &x.mo, t);
+        if (k == 5) { /* at the centre node (a node: the bilinear value is the nodal one) */
+            double P[3] = {0, 0.25, 0}, Q[3], wc = a; /* f(0.25) f(0) = 1 */
+            couple_probe_point(x.cp, P, Q);
+            TL_CHECK(fabs(Q[0] + wc) < 1e-15 && Q[1] == P[1] && Q[2] == P[2],
+                     "a probe on the elastic wall's face moves with it", "moved to (%g, %g, %g), want x = %g", Q[0], Q[1],
+                     Q[2], -wc);
+            double in[3] = {0.3 * x.m.l0, 0.25, 0}, sd = x.s.walls.surface(x.s.walls.ctx, 0, 0, in);
+            TL_CHECK(fabs(sd + wc) < 1e-15, "the wall limit's surface follows the deflected wall", "surface moved by %g, want %g",
+                     sd, -wc);
+            double far[3] = {0.3 * x.m.l0, 0.25, 0}, so = x.s.walls.surface(x.s.walls.ctx, 0, 1, far);
+            TL_CHECK(so == 0, "the rigid opposite wall's surface does not move", "moved by %g", so);
+        }
         double w = -(x.s.x[3 * c] - x.s.X0[3 * c]); /* the left wall's outward normal is -x */
         amp = fmax(amp, fabs(w));
         err = fmax(err, fabs(w - a * fc));
