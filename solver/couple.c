@@ -23,6 +23,7 @@ typedef struct cplate {
     int *f_off, *f_id;
     double *f_w;
     signed char *f_side;
+    int nu, *u_id;             /* the particles of the stencils, each once */
     /* eq. 22: moving particle q (model id m_id[q]) -> nodes d_node[d_off[q] .. d_off[q + 1]) */
     int nm, *m_id, *d_off, *d_node;
     double *d_w;
@@ -166,8 +167,22 @@ static mf_status build_stencils(couple *cp, cplate *q, const mf_model *m, double
             g.w[k] /= sw[(int)g.side[k]];
         q->f_off[n + 1] = g.n;
     }
-    free(cand);
     q->f_id = g.id, q->f_w = g.w, q->f_side = g.side;
+    /* the stencils' particles, each once (ascending id): their pressures are made once a step */
+    q->u_id = st ? NULL : malloc(((size_t)nc + 1) * sizeof *q->u_id);
+    if (!st && !q->u_id)
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
+    unsigned char *used = st ? NULL : calloc((size_t)m->np + 1, 1);
+    if (!st && !used)
+        st = MF_ERR(e, MF_ENOMEM, "out of memory");
+    for (int k = 0; !st && k < g.n; k++)
+        used[g.id[k]] = 1;
+    q->nu = 0;
+    for (int k = 0; !st && k < nc; k++)
+        if (used[cand[k]])
+            q->u_id[q->nu++] = cand[k];
+    free(used);
+    free(cand);
     if (st)
         return st;
     /* eq. 22: every wall and dummy particle riding on the structure, from the nodes around it */
@@ -324,7 +339,7 @@ void couple_free(couple **cpp)
     for (int k = 0; cp->p && k < cp->nplate; k++) {
         cplate *q = &cp->p[k];
         plate_free(&q->pl);
-        free(q->f_off), free(q->f_id), free(q->f_w), free(q->f_side);
+        free(q->f_off), free(q->f_id), free(q->f_w), free(q->f_side), free(q->u_id);
         free(q->m_id), free(q->d_off), free(q->d_node), free(q->d_w);
         free(q->w), free(q->wd), free(q->fn), free(q->pn), free(q->pm);
     }
@@ -344,28 +359,38 @@ void couple_attach(couple *cp, mps_sys *s)
     s->walls = (mps_walls){.off = cp->off, .vel = cp->vel, .surface = surface_cb, .ctx = cp};
 }
 
-/* Rigid acceleration of the tank at earth point x... at tank point X, time t (central
- * difference of motion_point's velocity). */
-static void tank_accel(const motion *mo, double t, const double X[3], double acc[3])
+/* The tank's rigid acceleration field at t: a(X) = R''(t) (X - a) + d''(t) for tank point X,
+ * from second differences of the pose (h = 1e-4 s: round-off about 1e-8 of the motion's scale;
+ * a table motion's kinks give the delta of its piecewise-constant velocity at the rows). */
+typedef struct accel_field {
+    double R[9], d[3], A[9], dd[3];
+} accel_field;
+
+static void accel_at(const motion *mo, double t, accel_field *f)
 {
-    const double h = 1e-5;
-    double x[3], vp[3], vm[3];
-    motion_point(mo, t + h, X, x, vp);
-    motion_point(mo, t - h, X, x, vm);
+    const double h = 1e-4;
+    double Rp[9], dp[3], Rm[9], dm[3];
+    motion_pose(mo, t, f->R, f->d);
+    motion_pose(mo, t + h, Rp, dp);
+    motion_pose(mo, t - h, Rm, dm);
+    for (int q = 0; q < 9; q++)
+        f->A[q] = (Rp[q] - 2 * f->R[q] + Rm[q]) / (h * h);
     for (int q = 0; q < 3; q++)
-        acc[q] = (vp[q] - vm[q]) / (2 * h);
+        f->dd[q] = (dp[q] - 2 * f->d[q] + dm[q]) / (h * h);
 }
 
-/* load_source = fluid: wall particle i's pressure extrapolated from its fluid neighbours. */
-static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *mo, double t, int i)
+/* load_source = fluid: wall particle i's pressure extrapolated from its fluid neighbours,
+ * sum_j W_ij (P_j + rho (g - a_i) . (x_i - x_j)) / sum_j W_ij (earth frame). */
+static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *mo, const accel_field *f, int i)
 {
     if (i >= s->nl.np || !s->need[i])
         return 0; /* no list: no fluid can reach it */
-    double X[3], R[9], d[3], acc[3], ge[3] = {0, -cp->g, 0};
-    motion_pose(mo, t, R, d);
-    motion_to_tank(R, d, mo->a, &s->x[3 * i], X);
-    tank_accel(mo, t, X, acc);
     const double *xi = &s->x[3 * i];
+    double X[3], acc[3], ge[3] = {0, -cp->g, 0};
+    motion_to_tank(f->R, f->d, mo->a, xi, X);
+    for (int q = 0; q < 3; q++)
+        acc[q] = f->A[3 * q] * (X[0] - mo->a[0]) + f->A[3 * q + 1] * (X[1] - mo->a[1]) + f->A[3 * q + 2] * (X[2] - mo->a[2]) +
+                 f->dd[q];
     double sw = 0, swp = 0;
     for (nbr_off k = s->nl.start[i]; k < s->nl.start[i + 1]; k++) {
         int j = s->nl.idx[k];
@@ -390,14 +415,19 @@ void couple_loads(couple *cp, int k, const mps_sys *s, const motion *mo, double 
     cplate *q = &cp->p[k];
     for (int i = 0; i < s->np; i++)
         cp->slot[s->id[i]] = i;
+    /* the pressure of every stencil particle once (by model id), then the kernel means */
+    accel_field af;
+    if (q->source == SRC_FLUID)
+        accel_at(mo, t, &af);
+    for (int u = 0; u < q->nu; u++) {
+        int id = q->u_id[u], i = cp->slot[id];
+        cp->pw[id] = q->source == SRC_FLUID ? fluid_pressure(cp, s, mo, &af, i) : s->p[i];
+    }
     const double lp = q->ms->load_pressure;
     for (int n = 0; n < q->nn; n++) {
         double pf[2] = {0, 0};
-        for (int j = q->f_off[n]; j < q->f_off[n + 1]; j++) {
-            int i = cp->slot[q->f_id[j]];
-            double P = q->source == SRC_FLUID ? fluid_pressure(cp, s, mo, t, i) : s->p[i];
-            pf[(int)q->f_side[j]] += q->f_w[j] * P;
-        }
+        for (int j = q->f_off[n]; j < q->f_off[n + 1]; j++)
+            pf[(int)q->f_side[j]] += q->f_w[j] * cp->pw[q->f_id[j]];
         double pn = (q->baffle ? pf[0] - pf[1] : pf[0]) + lp;
         if (pmean)
             pmean[n] = pn;
