@@ -173,6 +173,15 @@ static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, con
     return MF_OK;
 }
 
+/* Is a checkpoint due at this step boundary: every time.checkpoint_steps steps, after
+ * time.checkpoint_seconds of wall time, or on a signal; never twice at one step. */
+static int ckpt_due(const mf_case *c, long step, int sig, long last_ckpt_step, double last_ckpt_wall)
+{
+    int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
+              (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
+    return (due || sig) && step != last_ckpt_step;
+}
+
 static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *c, run_ctx *x, mf_err *e)
 {
     motion mo;
@@ -275,9 +284,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             break;
         /* the step boundary: outputs for t written, the step from t not taken (ckpt.h) */
         int sig = o->stop ? (int)*o->stop : 0;
-        int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
-                  (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
-        if ((due || sig) && step != last_ckpt_step) {
+        if (ckpt_due(c, step, sig, last_ckpt_step, last_ckpt_wall)) {
             st = checkpoint(o, c, x, &s, &pr, cp, sbuf, 0, &rs, &last, t, step, snap, next_out, next_snap, e);
             if (st)
                 break;
@@ -544,9 +551,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         if (st || t >= c->t_end - eps)
             break;
         int sig = o->stop ? (int)*o->stop : 0;
-        int due = (c->ckpt_steps > 0 && step > 0 && step % c->ckpt_steps == 0) ||
-                  (c->ckpt_seconds > 0 && now() - last_ckpt_wall >= c->ckpt_seconds);
-        if ((due || sig) && step != last_ckpt_step) {
+        if (ckpt_due(c, step, sig, last_ckpt_step, last_ckpt_wall)) {
             double *b = sbuf;
             for (int k = 0; k < ns; k++) {
                 size_t nd = plate_state_len(pl[k]) / 3;
