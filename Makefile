@@ -1,5 +1,6 @@
 # mpsfem - top-level build.  `make` builds bin/mpsfem-{pre,solver,post}; `make test` runs the
-# test suite (unit tests also under ASan/UBSan); `make demo` runs the default case;
+# test suite (unit tests also under ASan/UBSan); `make study` runs the paper's study and
+# `make demo` the same pipeline in about 10 minutes (pipelines/study.mk);
 # `make bench` measures speed; `make verify` runs the fluid verification cases.
 # GNU Make only.  Dependencies come from Debian 12 (`make deps` installs what is missing).
 
@@ -87,9 +88,11 @@ test:
 	@$(MAKE) --no-print-directory NODEPS=1 sanitize
 	@sh tests/run.sh
 
+# the study pipeline (pipelines/study.mk) scaled to about 10 minutes on 2 cores: the 2-D tank,
+# rigid and with E = 20 MPa walls, at l0 = 0.008 m over three roll periods, two runs at once
+DEMO_CASES ?= tank2d_rigid tank2d_e20
 demo: all
-	@mkdir -p runs/demo
-	$(BIN)/mpsfem-pre cases/tank3d_e40.spec -o runs/demo/model.h5
+	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.008 END=4.9 THREADS=1
 
 bench: all
 	@sh scripts/bench.sh
@@ -106,5 +109,6 @@ clean:
 	rm -rf build bin
 
 include tests/fuzz/fuzz.mk
+include pipelines/study.mk
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

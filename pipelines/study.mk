@@ -1,0 +1,88 @@
+# pipelines/study.mk - `make study` and `make demo`: the paper's study as Make rules from files
+# to files, pre -> solver -> post -> plots -> report, in runs/$(STUDY)/<case>/ (included by the
+# top-level Makefile).
+#
+#   make study                     the paper's study at its production values (days at today's speed)
+#   make -j2 study THREADS=1       two runs side by side, one thread each
+#   make demo                      the same pipeline scaled to about 10 minutes on 2 cores
+#
+# Type the same command again after Ctrl-C, a kill or a reboot: every unfinished run resumes
+# from its newest checkpoint (mpsfem-solver --resume), finished stages are skipped, a failed
+# stage left no target and is retried.  Variables (command line or environment):
+#   STUDY        name of the study, its folder runs/$(STUDY)            (paper)
+#   STUDY_CASES  case specs from cases/, without .spec                 (the 3-D tank rigid and
+#                                                                       E = 80, 40, 20 MPa; the 2-D
+#                                                                       tank rigid and E = 20 MPa)
+#   SPACING_3D   particle spacing of the 3-D cases, m                  (0.007, the paper's production)
+#   SPACING_2D   particle spacing of the 2-D cases, m                  (0.004, the shipped one)
+#   END          simulated time, s                                     (10, the paper's)
+#   END_<case>   simulated time of one case, s                         (END)
+#   THREADS      OpenMP threads per run                                (2)
+#   CKPT_SECONDS wall-clock seconds between checkpoints                (120)
+#   CKPT_STEPS   steps between checkpoints                             (the case's)
+#   STUDY_ROOT   folder of the studies                                 (runs)
+#   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
+# Changing SPACING_* rebuilds the models and restarts their runs; raising END continues
+# finished runs from their last checkpoint.
+
+STUDY        ?= paper
+STUDY_CASES  ?= tank3d_rigid tank3d_e80 tank3d_e40 tank3d_e20 tank2d_rigid tank2d_e20
+SPACING_3D   ?= 0.007
+SPACING_2D   ?= 0.004
+END          ?= 10
+THREADS      ?= 2
+CKPT_SECONDS ?= 120
+CKPT_STEPS   ?=
+STUDY_ROOT   ?= runs
+PERIOD       ?= 1.6312
+
+STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
+study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
+study_end     = $(or $(END_$(1)),$(END))
+STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
+STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done)
+
+.PHONY: study study-report FORCE
+study: $(STUDY_DIR)/report.md
+	@echo "study $(STUDY): report $(STUDY_DIR)/report.md; ParaView: open $(STUDY_DIR)/<case>/vtk/*.pvd"
+
+# The values a stage's output depends on, one file per case, rewritten only when they change
+# (so Make reruns exactly what they affect).
+$(STUDY_DIR)/%/model.params: FORCE
+	@mkdir -p $(@D)
+	@v="spacing=$(call study_spacing,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
+$(STUDY_DIR)/%/run.params: FORCE
+	@mkdir -p $(@D)
+	@v="end=$(call study_end,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
+
+# pre: a new model voids the run made from the old one
+$(STUDY_DIR)/%/model.h5: cases/%.spec $(STUDY_DIR)/%/model.params $(BIN)/mpsfem-pre
+	@echo "study: preprocessing $* (l0 = $(call study_spacing,$*) m)"
+	@rm -rf $(@D)/run $(@D)/run.done
+	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*)
+
+# solver: fresh, or --resume when the folder holds a checkpoint of this model; the stamp only
+# when the summary says the run ended well
+$(STUDY_DIR)/%/run.done: $(STUDY_DIR)/%/model.h5 $(STUDY_DIR)/%/run.params $(BIN)/mpsfem-solver
+	$(Q)d=$(@D)/run; set -- --threads $(THREADS) --set time.end=$(call study_end,$*) \
+	    --set time.checkpoint_seconds=$(CKPT_SECONDS) $(if $(CKPT_STEPS),--set time.checkpoint_steps=$(CKPT_STEPS)); \
+	if ls $$d/ckpt/ckpt_*.h5 >/dev/null 2>&1 && [ -f $$d/spec.txt ]; then \
+	    echo "study: resuming $* from its last checkpoint"; $(BIN)/mpsfem-solver --resume $$d "$$@"; \
+	else echo "study: running $* to t = $(call study_end,$*) s"; $(BIN)/mpsfem-solver $< -o $$d "$$@"; fi && \
+	grep -q '^status = ok$$' $$d/summary.txt && touch $@
+
+# post, per case
+$(STUDY_DIR)/%/probes.csv: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
+	$(Q)$(BIN)/mpsfem-post probes $(@D)/run -o $@.tmp >/dev/null && mv $@.tmp $@
+$(STUDY_DIR)/%/cycles.txt: $(STUDY_DIR)/%/run.done scripts/cycle_stats.py
+	$(Q)/usr/bin/python3 scripts/cycle_stats.py $(@D)/run $(PERIOD) > $@.tmp && mv $@.tmp $@
+$(STUDY_DIR)/%/vtk.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
+	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk >/dev/null && touch $@
+
+# the study's plots and report, from every case's outputs
+$(STUDY_DIR)/plots.done: $(STUDY_POST) scripts/study_plots.sh
+	$(Q)sh scripts/study_plots.sh $(STUDY_DIR) $(PERIOD) $(STUDY_CASES) && touch $@
+$(STUDY_DIR)/report.md: $(STUDY_DIR)/plots.done scripts/study_report.py
+	$(Q)/usr/bin/python3 scripts/study_report.py $(STUDY_DIR) $(PERIOD) $(STUDY_CASES) > $@.tmp && mv $@.tmp $@
+
+FORCE:

@@ -1,0 +1,65 @@
+# study_plots.sh - the plots of a study (pipelines/study.mk), PNG with gnuplot, each comparing the
+# cases on shared axes:
+#   pressure_P.png     pressure at the probe P against time
+#   wave_W.png         wave height at W against time
+#   deflection_B.png   deflection at B against time (the elastic cases)
+#   deflection_AF.png  the largest |deflection| at A..F against the sensor's height (elastic cases)
+# Usage: study_plots.sh STUDY_DIR PERIOD CASE...   (reads STUDY_DIR/CASE/probes.csv)
+set -eu
+dir=$1 period=$2
+shift 2
+out=$dir/plots
+mkdir -p "$out"
+# col FILE NAME: the column number of NAME in FILE's header (0 when absent)
+col() { head -1 "$1" | tr ',' '\n' | awk -v n="$2" '$0 == n { print NR; f = 1; exit } END { if (!f) print 0 }'; }
+plot() { # file title ylabel column-name scale
+    png=$1 title=$2 ylab=$3 name=$4 scale=$5
+    cmd="" sep=""
+    for c in $CASES; do
+        f=$dir/$c/probes.csv
+        k=$(col "$f" "$name")
+        [ "$k" -gt 0 ] || continue
+        cmd="$cmd$sep'$f' every ::1 using 1:(\$$k*$scale) with lines lw 1 title '$c'"
+        sep=", "
+    done
+    [ -n "$cmd" ] || return 0
+    gnuplot <<GP
+set terminal pngcairo size 1100,500 font ",10"
+set output '$out/$png'
+set datafile separator ','
+set title '$title'
+set xlabel 't (s)'
+set ylabel '$ylab'
+set grid
+set key outside right
+set termoption noenhanced
+plot $cmd
+GP
+}
+CASES="$*"
+plot pressure_P.png "pressure at P (still-water line, left wall)" "P (Pa)" P_Pa 1
+plot wave_W.png "wave height at W (x = 0.005 m)" "h (m)" W_m 1
+plot deflection_B.png "deflection at B (y = 0.08 m, left wall; outward positive)" "w (mm)" B_m 1000
+# the profile of the largest deflection over A..F
+prof=""
+for c in $CASES; do
+    f=$dir/$c/probes.csv
+    [ "$(col "$f" A_m)" -gt 0 ] || continue
+    awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) h[k] = $k; next }
+        { for (k = 2; k <= NF; k++) { v = $k < 0 ? -$k : $k; if (v > m[k]) m[k] = v } }
+        END { split("A B C D E F", s, " "); split("0.05 0.08 0.10 0.15 0.20 0.25", y, " ")
+              for (i = 1; i <= 6; i++) for (k = 2; k in h; k++) if (h[k] == s[i] "_m") print y[i], 1000 * m[k] }' "$f" > "$out/$c.af"
+    prof="$prof${prof:+, }'$out/$c.af' using 2:1 with linespoints title '$c'"
+done
+if [ -n "$prof" ]; then
+    gnuplot <<GP
+set terminal pngcairo size 700,600 font ",10"
+set output '$out/deflection_AF.png'
+set termoption noenhanced
+set title 'largest deflection at the sensors A..F (left wall)'
+set xlabel 'max |w| (mm)'
+set ylabel 'height y (m)'
+set grid
+plot $prof
+GP
+fi

@@ -1,0 +1,53 @@
+# test_study.sh - the study pipeline (pipelines/study.mk) end to end on a tiny study: the 2-D
+# tank rigid and with E = 20 MPa walls at l0 = 0.02 m for 0.1 s.  Every stage's output is there
+# (models, runs, probe CSVs, per-cycle tables, ParaView files, plots, report naming every case);
+# killed midway (make and its solver, SIGKILL) and the same command typed again, it finishes with
+# runs, probe CSVs and tables identical to the uninterrupted study; a third call does nothing.
+. tests/lib.sh
+# the study's variables through the environment (pipelines/study.mk takes them with ?=)
+export STUDY=tiny STUDY_CASES="tank2d_rigid tank2d_e20" SPACING_2D=0.02 END=0.1 THREADS=1 CKPT_STEPS=100
+study() { # root
+    make --no-print-directory study STUDY_ROOT="$1"
+}
+study "$TMP/ref" >"$TMP/ref.log" 2>&1 || ko "tiny study" "$(tail -5 "$TMP/ref.log")"
+R=$TMP/ref/tiny
+for c in tank2d_rigid tank2d_e20; do
+    for f in model.h5 run.done probes.csv cycles.txt vtk.done vtk/particles.pvd; do
+        [ -s "$R/$c/$f" ] || [ -f "$R/$c/$f" ] && continue
+        ko "tiny study: $c/$f made" "missing"
+    done
+done
+ok "tiny study: every stage's output of both cases"
+n=0
+for p in pressure_P wave_W deflection_B deflection_AF; do [ -s "$R/plots/$p.png" ] && n=$((n + 1)); done
+[ $n -eq 4 ] && ok "tiny study: the four plots exist and are not empty" || ko "tiny study: the four plots" "$n of 4"
+grep -q "| tank2d_rigid |" "$R/report.md" && grep -q "| tank2d_e20 |" "$R/report.md" && grep -q "!\[pressure at P\]" "$R/report.md" &&
+    ok "tiny study: the report names every case and shows the plots" || ko "tiny study: the report" "$(head -20 "$R/report.md")"
+grep -q "report $R/report.md" "$TMP/ref.log" && ok "tiny study: says where the report is" || ko "tiny study: says where the report is" "$(tail -2 "$TMP/ref.log")"
+
+# killed while the second case runs, then the same command again
+# make in a session of its own (setsid), so that one signal to its process group kills it and
+# the solver it runs
+setsid sh -c 'echo $$ > "$1/k.pid"; exec make --no-print-directory study STUDY_ROOT="$1/k"' sh "$TMP" >"$TMP/k.log" 2>&1 &
+i=0
+while [ $i -lt 1200 ] && ! ls "$TMP"/k/tiny/tank2d_e20/run/ckpt/ckpt_*.h5 >/dev/null 2>&1; do sleep 0.05; i=$((i + 1)); done
+if ls "$TMP"/k/tiny/tank2d_e20/run/ckpt/ckpt_*.h5 >/dev/null 2>&1 && /bin/kill -s KILL -- -"$(cat "$TMP/k.pid")" 2>/dev/null; then
+    sleep 0.5
+    [ -f "$TMP/k/tiny/tank2d_e20/run.done" ] && ko "tiny study: killed midway" "the second run had finished before the kill" ||
+        ok "tiny study: killed (SIGKILL to make and its solver) while the second case ran, after a checkpoint"
+else
+    ko "tiny study: killed midway" "no checkpoint of the second case within 60 s, or make had ended: $(tail -3 "$TMP/k.log")"
+fi
+wait
+study "$TMP/k" >"$TMP/k2.log" 2>&1 || ko "tiny study: the same command again" "$(tail -5 "$TMP/k2.log")"
+grep -q "resuming tank2d_e20" "$TMP/k2.log" && ok "tiny study: the killed run resumed from its checkpoint" ||
+    ko "tiny study: the killed run resumed from its checkpoint" "$(grep study: "$TMP/k2.log")"
+K=$TMP/k/tiny
+for c in tank2d_rigid tank2d_e20; do
+    same "tiny study, $c: killed and re-run = uninterrupted (run folder)" "$R/$c/run" "$K/$c/run"
+    cmp -s "$R/$c/probes.csv" "$K/$c/probes.csv" && cmp -s "$R/$c/cycles.txt" "$K/$c/cycles.txt" &&
+        ok "tiny study, $c: probe CSV and cycle table identical" || ko "tiny study, $c: probe CSV and cycle table identical" "they differ"
+done
+study "$TMP/k" >"$TMP/k3.log" 2>&1
+grep -q "running\|resuming\|preprocessing" "$TMP/k3.log" && ko "tiny study: a finished study is not run again" "$(cat "$TMP/k3.log")" ||
+    ok "tiny study: a finished study is not run again"
