@@ -50,6 +50,10 @@ rayleigh_a1 = 0.0128
 rayleigh_a2 = 5.01e-7
 element_size = 0.01        # m: 50 beam elements
 edges = clamped clamped
+max_deflection = 0.3       # of the 0.5 m span: this strip is about 20 times softer than the 3-D wall (static
+                           # 15 mm against 0.77 mm); when the wave piles up at the left wall (t = 2.3 s) it
+                           # passes the default 0.1 (50 mm, 12 thicknesses), where a linear beam, the paper's
+                           # 2-D model too, is only that model's answer
 
 [structure right]
 kind = wall
@@ -63,6 +67,10 @@ rayleigh_a1 = 0.0128
 rayleigh_a2 = 5.01e-7
 element_size = 0.01        # m: 50 beam elements
 edges = clamped clamped
+max_deflection = 0.3       # of the 0.5 m span: this strip is about 20 times softer than the 3-D wall (static
+                           # 15 mm against 0.77 mm); when the wave piles up at the left wall (t = 2.3 s) it
+                           # passes the default 0.1 (50 mm, 12 thicknesses), where a linear beam, the paper's
+                           # 2-D model too, is only that model's answer
 
 [probe A]
 type = displacement

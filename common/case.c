@@ -178,6 +178,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         p->load_model = (int)real(s, sec, "load");
         p->load_source = (int)real(s, sec, "load_source");
         p->interp_radius = real(s, sec, "interp_radius");
+        p->max_deflection = real(s, sec, "max_deflection");
         const spec_value *ev = spec_get(s, sec, "edges");
         p->nedges = ev ? ev->n : 0;
         for (int k = 0; k < p->nedges && k < 4; k++)

@@ -38,6 +38,7 @@ typedef struct case_structure {
     int load_model;       /* 0 auto, 1 kernel (eq. 21), 2 consistent (couple.h) */
     int load_source;      /* 0 wall particles' pressures, 1 extrapolated from the fluid */
     double interp_radius; /* l0 */
+    double max_deflection; /* fraction of the shorter span (couple.h) */
 } case_structure;
 
 typedef struct case_probe {

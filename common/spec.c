@@ -97,6 +97,10 @@ static const spec_keydef KEYS[] = {
   "pressures eq. 21 averages: fluid: each wall particle's pressure extrapolated from its fluid neighbours with "
   "the hydrostatic and rigid-acceleration term (no one-sided PPE row: unbiased, and stable for light walls); "
   "wall: the wall particles' own PPE pressures (the paper; 4-6 % high, and unstable for light walls)"},
+ {"structure", "max_deflection", SPEC_REAL, "-", 1e-4, 1, "0.1", NULL, SPEC_ELASTIC,
+  "a deflection above this fraction of the structure's shorter span stops the coupled run (exit 1): the linear "
+  "small-deflection plate and beam have no membrane stiffening, so far beyond the wall's thickness their "
+  "answers are only the linear model's"},
  {"structure", "interp_radius", SPEC_REAL, "l0", 0.5, 10, "2.1", NULL, SPEC_ELASTIC,
   "radius of the kernel interpolations between particles and nodes (eqs. 21-22), in particle spacings"},
 

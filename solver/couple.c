@@ -29,6 +29,7 @@ typedef struct cplate {
     double *d_w;
     double *w, *wd, *fn, *pn, *pm; /* [nn]: deflection, velocity, force, pressure, kernel mean */
     double wmax, e_prev, grow;     /* watch state (grow: consecutive growing steps) */
+    double wlim;                   /* [structure] max_deflection: fraction of the shorter span */
 } cplate;
 
 struct couple {
@@ -296,6 +297,7 @@ mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **ou
         cplate *q = &cp->p[j++];
         q->sidx = k, q->ms = p, q->baffle = p->kind == CASE_BAFFLE;
         q->nn = p->nnodes;
+        q->wlim = cs->max_deflection;
         q->source = cs->load_source;
         int free_edge = 0;
         for (int d = 0; d < p->nedges; d++)
@@ -510,11 +512,12 @@ mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_n
                           "the fastest fluid (%.3g m/s) or sqrt(g H) = %.3g m/s: the staggered coupling is unstable (the "
                           "added-mass effect of a light wall)",
                           p->name, step, t_new, nv, vm, COUPLE_VMAX_FACTOR, vfluid, sqrt(cp->g * cp->height));
-        if (!isfinite(en) || !(wm <= COUPLE_WMAX_FRACTION * span))
+        if (!isfinite(en) || !(wm <= q->wlim * span))
             return MF_ERR(e, MF_ENUM,
-                          "structure %s diverged at step %ld (t = %.6g s): deflection %.3g m at node %d, more than %g of "
-                          "its %g m span (energy %.3g J): unstable coupling or a load beyond small-deflection theory",
-                          p->name, step, t_new, wm, nw, COUPLE_WMAX_FRACTION, span, en);
+                          "structure %s at step %ld (t = %.6g s): deflection %.3g m at node %d, more than [structure %s] "
+                          "max_deflection = %g of its %g m span (energy %.3g J): a load beyond small-deflection theory, or "
+                          "an unstable coupling",
+                          p->name, step, t_new, wm, nw, p->name, q->wlim, span, en);
         q->grow = en > COUPLE_GROWTH * q->e_prev && en > 1e-12 ? q->grow + 1 : 0;
         if (q->grow >= COUPLE_GROWTH_STEPS)
             return MF_ERR(e, MF_ENUM,

@@ -39,8 +39,8 @@
  * instability (COUPLE_GROWTH per step for COUPLE_GROWTH_STEPS steps), when a wall node moves
  * faster than COUPLE_VMAX_FACTOR times the fastest fluid particle or sqrt(g H) (nothing in the
  * fluid can drive it so: the form the instability takes once the pressure clamp and the free
- * surface saturate its growth), or when a deflection exceeds COUPLE_WMAX_FRACTION of the
- * plate's shorter side (beyond small-deflection theory).  vfluid: the last step's fastest
+ * surface saturate its growth), or when a deflection exceeds [structure] max_deflection (0.1) of
+ * the plate's shorter side (beyond small-deflection theory).  vfluid: the last step's fastest
  * fluid speed.
  */
 #ifndef MF_COUPLE_H
@@ -56,7 +56,6 @@
 
 #define COUPLE_GROWTH 1.5        /* energy ratio per step that counts as growth */
 #define COUPLE_GROWTH_STEPS 25   /* consecutive growing steps that stop the run */
-#define COUPLE_WMAX_FRACTION 0.1 /* of the shorter plate side */
 #define COUPLE_VMAX_FACTOR 2.0   /* wall speed bound: this times max(fastest fluid, sqrt(g H)) */
 
 typedef struct couple couple;
