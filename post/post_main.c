@@ -4,11 +4,13 @@
  * Exit codes: 0 ok, 2 bad input or usage, 3 I/O failure, 5 out of memory / internal. */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
+#include "post_impacts.h"
 #include "post_info.h"
 #include "post_io.h"
 #include "post_probes.h"
@@ -28,6 +30,7 @@ typedef struct post_cmd {
 static int cmd_vtk(int argc, char **argv);
 static int cmd_probes(int argc, char **argv);
 static int cmd_info(int argc, char **argv);
+static int cmd_impacts(int argc, char **argv);
 
 static const post_cmd CMDS[] = {
     {"vtk", "RUNDIR [-o OUTDIR] [--fluid-only]", "ParaView files of every snapshot (default OUTDIR: RUNDIR/vtk)",
@@ -45,6 +48,30 @@ static const post_cmd CMDS[] = {
      "Prints, for each snapshot file: time and step, particles by type, the ranges of pressure,\n"
      "speed and type, and each structure's mesh and deflection range.\n",
      cmd_info},
+    {"impacts", "RUNDIR [--probe NAME] [--period T] [--per-cycle K] [--window W] [--threshold PA] [-o OUTDIR]",
+     "pressure impacts per roll cycle: peak, rise, impulse, windows (RUNDIR/impacts)",
+     "Finds the impacts of one pressure probe in RUNDIR/probes.h5 and writes OUTDIR/impacts.csv\n"
+     "(cycle,index,t_peak_s,peak_Pa,plateau_Pa,rise_s,impulse_Pa_s,duration_s: one row per impact)\n"
+     "and OUTDIR/impact_NN.csv per impact (t_s,t_rel_s,p_Pa over its window, t_rel = t - t_peak),\n"
+     "removing impact_NN.csv files an earlier run left beyond the new count.\n"
+     "Rule: cycle c (from 1) is [(c-1) T, c T); only whole cycles in the record count.  In each,\n"
+     "up to K samples are taken, highest first, that (a) exceed the threshold and (b) are the\n"
+     "largest sample within +-T/(2K) of themselves over the whole record (ties: the earliest;\n"
+     "the record's first and last samples are never peaks); reported in time order (index 1..K).\n"
+     "One-sample spikes count (they are real signal); plateau_Pa, the largest 3-sample running\n"
+     "mean in the window, shows whether a peak is one sample.  With P the peak and L = 0.1 P:\n"
+     "rise = t_peak minus the last time before it where p crosses L (linear interpolation);\n"
+     "impulse = trapezoid integral of p over the contiguous stretch around the peak where p > L,\n"
+     "its ends interpolated to p = L; duration = that stretch's length.  NaN when the stretch\n"
+     "reaches an end of the record.  A record with no whole cycle gives no impacts and a warning.\n"
+     "  --probe NAME        pressure probe (default: the first pressure probe)\n"
+     "  --period T          roll period, s (default: [motion] period of RUNDIR/spec.txt, a roll)\n"
+     "  --per-cycle K       impacts per cycle, at most (default 2: the paper's two peaks at P)\n"
+     "  --window W          window centred on each peak, s (default 0.1), clipped to the record\n"
+     "  --threshold PA      a peak must exceed it (default: 10 % of the record's largest\n"
+     "                      pressure, at least 1 Pa)\n"
+     "  -o, --output OUTDIR output folder (created if missing)\n",
+     cmd_impacts},
 };
 #define NCMDS ((int)(sizeof CMDS / sizeof CMDS[0]))
 
@@ -52,9 +79,12 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: %s COMMAND [options] ARGS\n       %s COMMAND --help\n\ncommands:\n", PROG, PROG);
     for (int i = 0; i < NCMDS; i++) {
-        char line[128];
+        char line[256];
         snprintf(line, sizeof line, "%s %s", CMDS[i].name, CMDS[i].synopsis);
-        fprintf(f, "  %-40s %s\n", line, CMDS[i].summary);
+        if (strlen(line) > 40) /* a long synopsis: the summary on a line of its own */
+            fprintf(f, "  %s\n  %-40s %s\n", line, "", CMDS[i].summary);
+        else
+            fprintf(f, "  %-40s %s\n", line, CMDS[i].summary);
     }
     fprintf(f, "\nReads the run folder written by mpsfem-solver (snap/snap_NNNNNN.h5, probes.h5).\n"
                "Exit codes: 0 ok, 2 bad input or usage, 3 I/O failure, 5 out of memory.\n");
@@ -149,6 +179,96 @@ static int cmd_probes(int argc, char **argv)
     if (post_probes_run(argv[optind], out, &nrows, &nprobe, path, &e))
         return fail(&e);
     printf("wrote %s: %d probe%s, %d sample%s\n", path, nprobe, nprobe == 1 ? "" : "s", nrows, nrows == 1 ? "" : "s");
+    return 0;
+}
+
+/* a number option: the whole text a finite number; else a usage error (returns 0 on success) */
+static int number_opt(const post_cmd *c, const char *opt, const char *text, double *v, int *rc)
+{
+    char *end, msg[200];
+    *v = strtod(text, &end);
+    if (end == text || *end || !isfinite(*v)) {
+        snprintf(msg, sizeof msg, "option %s: '%s' is not a number", opt, text);
+        *rc = usage_error(c, msg);
+        return 1;
+    }
+    return 0;
+}
+
+static int cmd_impacts(int argc, char **argv)
+{
+    const post_cmd *c = find_cmd("impacts");
+    static const struct option opts[] = {{"probe", required_argument, 0, 'p'},     {"period", required_argument, 0, 'T'},
+                                         {"per-cycle", required_argument, 0, 'K'}, {"window", required_argument, 0, 'W'},
+                                         {"threshold", required_argument, 0, 't'}, {"output", required_argument, 0, 'o'},
+                                         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+    post_impacts_opts o = {NULL, 0, POST_IMPACTS_K, POST_IMPACTS_WINDOW, -1, NULL};
+    int ch, rc = 0;
+    double v;
+    char msg[200];
+    optind = 0;
+    opterr = 0;
+    while ((ch = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
+        const char *opt = argv[optind - 1];
+        switch (ch) {
+        case 'h': cmd_usage(c, stdout); return 0;
+        case 'o': o.outdir = optarg; break;
+        case 'p': o.probe = optarg; break;
+        case 'T':
+            if (number_opt(c, "--period", optarg, &o.period, &rc))
+                return rc;
+            if (!(o.period > 0))
+                return usage_error(c, "--period must be > 0");
+            break;
+        case 'K':
+            if (number_opt(c, "--per-cycle", optarg, &v, &rc))
+                return rc;
+            if (v != floor(v) || v < 1 || v > 1000)
+                return usage_error(c, "--per-cycle must be a whole number 1..1000");
+            o.per_cycle = (int)v;
+            break;
+        case 'W':
+            if (number_opt(c, "--window", optarg, &o.window, &rc))
+                return rc;
+            if (!(o.window > 0))
+                return usage_error(c, "--window must be > 0");
+            break;
+        case 't':
+            if (number_opt(c, "--threshold", optarg, &o.threshold, &rc))
+                return rc;
+            if (!(o.threshold >= 0))
+                return usage_error(c, "--threshold must be >= 0");
+            break;
+        default:
+            snprintf(msg, sizeof msg, ch == ':' ? "option %s needs a value" : "unknown option %s", opt);
+            return usage_error(c, msg);
+        }
+    }
+    if (optind != argc - 1)
+        return usage_error(c, "expected one run folder");
+    mf_err e;
+    mf_err_clear(&e);
+    post_impacts_report r;
+    if (post_impacts_run(argv[optind], &o, &r, &e)) {
+        post_impacts_found_release(&r.found);
+        return fail(&e);
+    }
+    const post_impacts_found *f = &r.found;
+    if (f->ncycles == 0)
+        fprintf(stderr, "%s: warning: impacts: the record of %s (%.9g .. %.9g s, %d samples) holds no whole roll "
+                        "cycle of %.9g s: no impacts\n", PROG, r.probe, r.t0, r.t1, r.nsamples, r.period);
+    if (f->nincomplete)
+        fprintf(stderr, "%s: warning: impacts: %d impact%s of %s reach%s an end of the record: rise, impulse or "
+                        "duration is nan\n", PROG, f->nincomplete, f->nincomplete == 1 ? "" : "s", r.probe,
+                f->nincomplete == 1 ? "es" : "");
+    printf("wrote %d impact%s of probe %s (%d whole cycle%s of %.9g s%s, threshold %.9g Pa, largest %.9g Pa) to %s",
+           f->n, f->n == 1 ? "" : "s", r.probe, f->ncycles, f->ncycles == 1 ? "" : "s", r.period,
+           r.period_from_spec ? " from spec.txt" : "", f->threshold, f->pmax, r.outdir);
+    printf(f->n ? ": impacts.csv, impact_01.csv .. impact_%02d.csv" : ": impacts.csv", f->n);
+    if (r.nstale)
+        printf("; removed %d impact_NN.csv of an earlier run", r.nstale);
+    printf("\n");
+    post_impacts_found_release(&r.found);
     return 0;
 }
 
