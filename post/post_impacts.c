@@ -64,10 +64,13 @@ static void measure(const double *t, const double *p, int n, int ip, double wind
     m->ipeak = ip;
     m->t_peak = t[ip];
     m->peak = P;
+    /* +-W/2 with a slack of 1e-6 of the mean spacing: a sample at exactly t_peak +- W/2 (1 ms
+     * samples, W = 0.1 s) is not lost to the rounding of the times */
+    double half = 0.5 * window + 1e-6 * (t[n - 1] - t[0]) / (n - 1);
     int i0 = ip, i1 = ip;
-    while (i0 > 0 && t[i0 - 1] >= t[ip] - 0.5 * window)
+    while (i0 > 0 && t[i0 - 1] >= t[ip] - half)
         i0--;
-    while (i1 < n - 1 && t[i1 + 1] <= t[ip] + 0.5 * window)
+    while (i1 < n - 1 && t[i1 + 1] <= t[ip] + half)
         i1++;
     m->i0 = i0;
     m->i1 = i1;

@@ -20,7 +20,8 @@
  *   not filtered; the plateau peak below shows whether a peak is one sample.
  *
  * Per impact, with P the peak sample's pressure and L = 0.1 P:
- *   window    samples with t_peak - W/2 <= t <= t_peak + W/2 (clipped to the record);
+ *   window    samples with t_peak - W/2 <= t <= t_peak + W/2 (clipped to the record; to within
+ *             1e-6 of the mean sample spacing, so that rounded times keep a sample at +-W/2);
  *   plateau   the largest 3-sample running mean (p_{i-1} + p_i + p_{i+1}) / 3 over the window's
  *             samples i that have both neighbours in the record: close to P for a pulse
  *             several samples wide, about P / 3 above the pulse for a one-sample spike;

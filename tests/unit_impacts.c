@@ -15,7 +15,7 @@
  * tests/test_post.sh: DIR/spec.txt (SPEC resolved, as the solver writes it) and DIR/probes.h5
  * (through the solver's writer) with probes W (wave), P and Q (pressure) over 3.5 roll
  * periods T of SPEC sampled every 1 ms: P has pulses of 1000 c Pa at (c - 1 + 0.3) T and
- * 500 Pa at (c - 1 + 0.7) T in cycle c (sigma 5 ms, on the sample), one of 9000 Pa in the
+ * 500 Pa at (c - 1 + 0.7) T in cycle c (sigma 5 ms, on the sample), one of 2500 Pa in the
  * half cycle after the third; Q one pulse of 800 Pa per cycle at 0.5 T.  --nan: P is NaN
  * at sample 1234. */
 #define _XOPEN_SOURCE 700 /* M_PI */
@@ -123,8 +123,8 @@ static void test_gaussians(void)
         /* the 3-sample mean at the top of a pulse 4 samples wide (sigma): within 3 % */
         if (!(q->plateau <= q->peak && q->plateau > 0.97 * q->peak))
             bad_plateau++;
-        if (!(t[q->i0] >= q->t_peak - 0.05 && t[q->i0 - 1] < q->t_peak - 0.05 && t[q->i1] <= q->t_peak + 0.05 &&
-              t[q->i1 + 1] > q->t_peak + 0.05))
+        /* W/2 = 0.05 s = 20 dt: the samples at exactly +-W/2 included, despite rounded times */
+        if (q->ipeak - q->i0 != 20 || q->i1 - q->ipeak != 20)
             bad_window++;
         /* the exact values: the noise-free signal's stretch above L = 0.1 P (P as found) */
         double L = 0.1 * q->peak;
@@ -143,7 +143,7 @@ static void test_gaussians(void)
     TL_CHECK(!bad_peak, "gaussians: peak and t_peak are exactly the peak sample's", "%d differ", bad_peak);
     TL_CHECK(!bad_plateau, "gaussians: plateau peak within 3 % below the peak (pulses several samples wide)",
              "%d off", bad_plateau);
-    TL_CHECK(!bad_window, "gaussians: window = the samples within +-W/2 of the peak", "%d off", bad_window);
+    TL_CHECK(!bad_window, "gaussians: window = the 41 samples within +-W/2 of the peak", "%d off", bad_window);
     /* The trapezoid rule's error over the stretch is about (dt^2 / 12) (p'(a) - p'(b)); for a
      * Gaussian cut at 10 % (p' = 0.1 A c / sigma^2 at c = sigma sqrt(2 ln 10)) that is
      * (dt / sigma)^2 * 0.015 of the integral: 9e-4 at dt = sigma / 4.  The linear ends add the
@@ -390,7 +390,7 @@ static int make_run(const char *dir, const char *specfile, int nan)
             v[1] += gauss(t, c1, 1000.0 * c, 0.005) + gauss(t, c2, 500, 0.005);
             v[2] += gauss(t, 0.001 * lround(1000 * (c - 1 + 0.5) * period), 800, 0.005);
         }
-        v[1] += gauss(t, 0.001 * lround(1000 * 3.3 * period), 9000, 0.005); /* the half cycle: not whole */
+        v[1] += gauss(t, 0.001 * lround(1000 * 3.3 * period), 2500, 0.005); /* the half cycle: not whole */
         if (nan && i == 1234)
             v[1] = NAN;
         if (runio_probes_append(&pr, t, v, &e))
