@@ -142,3 +142,93 @@ for c in vtk probes info; do
 done
 version=$(sed -n 's/^#define MPSFEM_VERSION "\(.*\)"$/\1/p' common/model.h)
 [ "$("$POST" --version)" = "mpsfem-post $version" ] && ok "mpsfem-post --version" || ko "mpsfem-post --version" "$("$POST" --version)"
+
+# ---- impacts: a synthetic run (unit_impacts --make-run: spec.txt resolved from
+# cases/tank2d_rigid.spec, T = 1.6312 s; probes.h5 by the solver's writer, 1 ms samples over
+# 3.5 T) with pulses of sigma 5 ms on the samples: P has 1000 c Pa at (c - 1 + 0.3) T and 500 Pa
+# at (c - 1 + 0.7) T in cycles c = 1..3 and 2500 Pa in the half cycle after (not whole); Q has
+# 800 Pa at (c - 1 + 0.5) T.  Times are the centres rounded to the ms.
+UI=build/tests/unit_impacts
+IR=$TMP/imp
+mkdir -p "$IR" "$TMP/impnan"
+if ! "$UI" --make-run "$IR" cases/tank2d_rigid.spec >"$TMP/out" 2>"$TMP/err" ||
+    ! "$UI" --make-run "$TMP/impnan" cases/tank2d_rigid.spec --nan >"$TMP/out" 2>"$TMP/err"; then
+    ko "impacts: synthetic run" "$(cat "$TMP/err")"
+fi
+"$POST" impacts "$IR" >"$TMP/out" 2>"$TMP/err"; rc=$?
+tab=$IR/impacts/impacts.csv
+[ $rc -eq 0 ] && [ ! -s "$TMP/err" ] && [ "$(head -n 1 "$tab")" = "cycle,index,t_peak_s,peak_Pa,plateau_Pa,rise_s,impulse_Pa_s,duration_s" ] \
+    && grep -q "^wrote 6 impacts of probe P (3 whole cycles of 1.6312 s from spec.txt, threshold 300 Pa" "$TMP/out" \
+    && ok "impacts: default probe P, period from spec.txt, 6 impacts into RUNDIR/impacts" \
+    || ko "impacts: default run" "rc $rc: $(cat "$TMP/out" "$TMP/err")"
+# each row against the pulse it should be: cycle, index, time, height; the impulse against
+# A sigma sqrt(2 pi) erf(sqrt(ln 10)) (the trapezoid rule at sigma / 5: within 0.2 %), the
+# rise against sigma sqrt(2 ln 10) (within the 1 ms sample), the duration twice that
+bad=$(awk -F, -v T=1.6312 'function r(x) { return int(1000 * x + 0.5) / 1000 }
+    NR == 1 { next }
+    { n++; c = int((n + 1) / 2); i = (n + 1) % 2 + 1
+      tw = r((c - 1 + (i == 1 ? 0.3 : 0.7)) * T); A = i == 1 ? 1000 * c : 500
+      J = A * 0.005 * sqrt(2 * 3.141592653589793) * 0.968124310693197; rise = 0.005 * sqrt(2 * log(10))
+      if ($1 != c || $2 != i || $3 != tw || $4 != A || $5 > A || $5 < 0.97 * A || ($7 / J - 1) ^ 2 > 0.002 ^ 2 ||
+          ($6 - rise) ^ 2 > 0.001 ^ 2 || ($8 - 2 * rise) ^ 2 > 0.001 ^ 2) print "row " n ": " $0 " (want " c "," i "," tw "," A ", J " J ")" }
+    END { if (n != 6) print n " rows" }' "$tab")
+[ -z "$bad" ] && ok "impacts: cycles, indices, times, peaks, plateau, impulse, rise and duration of the 6 pulses" \
+    || ko "impacts: impacts.csv values" "$bad"
+# the windows: 0.1 s of 1 ms samples centred on the peak, whose row t_rel = 0 is the peak
+bad=""
+for k in 1 2 3 4 5 6; do
+    f=$IR/impacts/impact_0$k.csv
+    peak=$(awk -F, -v k=$k 'NR == k + 1 { print $4 }' "$tab")
+    why=$(awk -F, -v peak="$peak" 'NR == 1 { if ($0 != "t_s,t_rel_s,p_Pa") print "header " $0; next }
+        { n++; if ($3 > max) max = $3; if ($2 == 0) { z++; if ($3 != peak) print "p(t_rel = 0) " $3 } }
+        END { if (n != 101 || z != 1 || max != peak) print n " rows, " z " at t_rel 0, max " max " peak " peak }' "$f" 2>&1)
+    [ -n "$why" ] && bad="$bad impact_0$k: $why;"
+done
+[ -z "$bad" ] && [ "$(ls "$IR/impacts" | wc -l)" -eq 7 ] \
+    && ok "impacts: impact_01..06.csv hold the 101 samples of the 0.1 s window, the peak at t_rel = 0, nothing else" \
+    || ko "impacts: windows" "$bad $(ls "$IR/impacts")"
+"$POST" impacts "$IR" --probe Q --per-cycle 1 --window 0.02 -o "$TMP/q" >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && [ "$(cut -d, -f1,2,4 "$TMP/q/impacts.csv" | tr '\n' ' ')" = "cycle,index,peak_Pa 1,1,800 2,1,800 3,1,800 " ] \
+    && [ "$(wc -l <"$TMP/q/impact_01.csv")" -eq 22 ] \
+    && ok "impacts --probe Q --per-cycle 1 --window 0.02 -o DIR" || ko "impacts --probe Q" "rc $rc: $(cat "$TMP/err") $(cat "$TMP/q/impacts.csv")"
+# a rerun with fewer impacts removes the earlier run's extra windows
+"$POST" impacts "$IR" --per-cycle 1 >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && [ "$(ls "$IR/impacts" | tr '\n' ' ')" = "impact_01.csv impact_02.csv impact_03.csv impacts.csv " ] \
+    && grep -q "removed 3 impact_NN.csv of an earlier run" "$TMP/out" \
+    && ok "impacts: a rerun with fewer impacts removes the earlier impact_04..06.csv" || ko "impacts: rerun" "rc $rc: $(ls "$IR/impacts") $(cat "$TMP/out")"
+# shorter than one cycle: a warning, a table without rows, exit 0
+"$POST" impacts "$IR" --period 10 >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && [ "$(wc -l <"$tab")" -eq 1 ] && [ "$(wc -l <"$TMP/err")" -eq 1 ] \
+    && grep -q "^mpsfem-post: warning: impacts: the record of P (0 .. 5.709 s, 5710 samples) holds no whole roll cycle of 10 s: no impacts" "$TMP/err" \
+    && ! ls "$IR"/impacts/impact_*.csv >/dev/null 2>&1 && ! ls "$IR"/impacts/*.tmp* >/dev/null 2>&1 \
+    && ok "impacts: a record shorter than the period: warning, no impacts, exit 0" || ko "impacts: short record" "rc $rc: $(cat "$TMP/err")"
+# errors: one line, exit 2 for input, 3 for files
+"$POST" impacts "$IR" --probe X >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "no probe 'X' in $IR/probes.h5 (pressure probes: P, Q)" \
+    && ok "impacts --probe of an unknown name: exit 2, lists the pressure probes" || ko "impacts unknown probe" "rc $rc: $(cat "$TMP/err")"
+"$POST" impacts "$IR" --probe W >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "probe 'W' is a wave probe, not a pressure probe (pressure probes: P, Q)" \
+    && ok "impacts --probe of a wave probe: exit 2" || ko "impacts wave probe" "rc $rc: $(cat "$TMP/err")"
+"$POST" impacts "$TMP/impnan" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "probe 'P' of $TMP/impnan/probes.h5: pressure is nan at t = 1.234 s (sample 1234)" && [ ! -e "$TMP/impnan/impacts" ] \
+    && ok "impacts on a record with NaN: exit 2, names the sample time, writes nothing" || ko "impacts NaN" "rc $rc: $(cat "$TMP/err")"
+sed 's/^type = roll$/type = table/' "$IR/spec.txt" >"$TMP/impnan/spec.txt"
+"$POST" impacts "$TMP/impnan" --probe Q >/dev/null 2>"$TMP/err"; rc=$?
+rm "$TMP/impnan/spec.txt"
+"$POST" impacts "$TMP/impnan" --probe Q >/dev/null 2>"$TMP/err2"; rc2=$?
+"$POST" impacts "$TMP/impnan" --probe Q --period 1.6312 >/dev/null 2>"$TMP/err3"; rc3=$?
+[ $rc -eq 2 ] && errline "no roll period: the motion in $TMP/impnan/spec.txt is table, not a roll (give --period T)" \
+    && [ $rc2 -eq 2 ] && grep -qx "mpsfem-post: error: no roll period: $TMP/impnan/spec.txt not found (give --period T)" "$TMP/err2" \
+    && [ $rc3 -eq 0 ] && [ "$(wc -l <"$TMP/impnan/impacts/impacts.csv")" -eq 4 ] \
+    && ok "impacts without a roll in spec.txt or without spec.txt: exit 2 unless --period" || ko "impacts no period" "rc $rc $rc2 $rc3: $(cat "$TMP/err" "$TMP/err2" "$TMP/err3")"
+"$POST" impacts "$TMP/empty" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot read $TMP/empty/probes.h5" && ok "impacts without probes.h5: exit 3" || ko "impacts without probes.h5" "rc $rc: $(cat "$TMP/err")"
+"$POST" impacts "$IR" -o "$TMP/afile/x" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 3 ] && errline "cannot create folder $TMP/afile" && ok "impacts into an impossible folder: exit 3" || ko "impacts into an impossible folder" "rc $rc: $(cat "$TMP/err")"
+rcs=""
+for bad in "--period 0" "--period x" "--per-cycle 1.5" "--per-cycle 0" "--window -1" "--threshold -5" "--frob" "--probe"; do
+    "$POST" impacts "$IR" $bad >/dev/null 2>"$TMP/err"; rcs="$rcs$? $(head -n 1 "$TMP/err" | grep -c '^mpsfem-post: error: impacts: ')"
+done
+[ "$rcs" = "2 12 12 12 12 12 12 12 1" ] && ok "impacts: bad options exit 2 with a usage line" || ko "impacts: bad options" "$rcs"
+"$POST" impacts --help | grep -q "^usage: mpsfem-post impacts" && "$POST" --help | grep -q "^  impacts RUNDIR" \
+    && ok "mpsfem-post impacts --help, listed in mpsfem-post --help" || ko "mpsfem-post impacts --help" "no usage"
