@@ -179,13 +179,15 @@ bad=""
 for k in 1 2 3 4 5 6; do
     f=$IR/impacts/impact_0$k.csv
     peak=$(awk -F, -v k=$k 'NR == k + 1 { print $4 }' "$tab")
-    why=$(awk -F, -v peak="$peak" 'NR == 1 { if ($0 != "t_s,t_rel_s,p_Pa") print "header " $0; next }
-        { n++; if ($3 > max) max = $3; if ($2 == 0) { z++; if ($3 != peak) print "p(t_rel = 0) " $3 } }
+    tp=$(awk -F, -v k=$k 'NR == k + 1 { print $3 }' "$tab")
+    why=$(awk -F, -v peak="$peak" -v tp="$tp" 'NR == 1 { if ($0 != "t_s,t_rel_s,p_Pa") print "header " $0; next }
+        { n++; if ($3 > max) max = $3; if ($2 == 0) { z++; if ($3 != peak) print "p(t_rel = 0) " $3 }
+          if (($2 - ($1 - tp)) ^ 2 > 1e-12 || $2 < -0.0500001 || $2 > 0.0500001) print "t_rel " $2 " at t " $1 }
         END { if (n != 101 || z != 1 || max != peak) print n " rows, " z " at t_rel 0, max " max " peak " peak }' "$f" 2>&1)
     [ -n "$why" ] && bad="$bad impact_0$k: $why;"
 done
 [ -z "$bad" ] && [ "$(ls "$IR/impacts" | wc -l)" -eq 7 ] \
-    && ok "impacts: impact_01..06.csv hold the 101 samples of the 0.1 s window, the peak at t_rel = 0, nothing else" \
+    && ok "impacts: impact_01..06.csv hold the 101 samples of the 0.1 s window, t_rel = t - t_peak, the peak at 0, nothing else" \
     || ko "impacts: windows" "$bad $(ls "$IR/impacts")"
 "$POST" impacts "$IR" --probe Q --per-cycle 1 --window 0.02 -o "$TMP/q" >"$TMP/out" 2>"$TMP/err"; rc=$?
 [ $rc -eq 0 ] && [ "$(cut -d, -f1,2,4 "$TMP/q/impacts.csv" | tr '\n' ' ')" = "cycle,index,peak_Pa 1,1,800 2,1,800 3,1,800 " ] \

@@ -292,6 +292,16 @@ static void test_counts(void)
              st, r.n, r.nincomplete);
     post_impacts_found_release(&r);
 
+    /* a flat top of two equal samples is one impact, at the earlier */
+    double tt[21], pt[21] = {0};
+    for (int i = 0; i < 21; i++)
+        tt[i] = 0.1 * i;
+    pt[5] = pt[6] = 100;
+    st = post_impacts_find(tt, pt, 21, 1.0, 2, -1, 0.1, &r, &e);
+    TL_CHECK(!st && r.n == 1 && r.imp[0].ipeak == 5, "a flat top of two equal samples: one impact, at the earlier",
+             "status %d, %d impacts, the first at sample %d", st, r.n, r.n ? r.imp[0].ipeak : -1);
+    post_impacts_found_release(&r);
+
     /* shorter than one cycle: no whole cycle, no impacts, no error */
     st = post_impacts_find(t, p, (int)lround(0.9 * T2 / DT2), T2, 2, -1, 0.1, &r, &e);
     TL_CHECK(!st && r.ncycles == 0 && r.n == 0 && !r.imp, "a record shorter than one cycle: no impacts, no error",
