@@ -40,7 +40,8 @@ STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
-STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done)
+STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
+               $(STUDY_DIR)/$(c)/impacts.done)
 
 .PHONY: study study-report FORCE
 study: $(STUDY_DIR)/report.md
@@ -76,6 +77,9 @@ $(STUDY_DIR)/%/probes.csv: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)$(BIN)/mpsfem-post probes $(@D)/run -o $@.tmp >/dev/null && mv $@.tmp $@
 $(STUDY_DIR)/%/cycles.txt: $(STUDY_DIR)/%/run.done scripts/cycle_stats.py
 	$(Q)/usr/bin/python3 scripts/cycle_stats.py $(@D)/run $(PERIOD) > $@.tmp && mv $@.tmp $@
+# the impacts at P (mpsfem-post impacts: peaks per roll cycle, their windows)
+$(STUDY_DIR)/%/impacts.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
+	$(Q)$(BIN)/mpsfem-post impacts $(@D)/run --period $(PERIOD) -o $(@D)/impacts >/dev/null && touch $@
 $(STUDY_DIR)/%/vtk.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk >/dev/null && touch $@
 

@@ -4,6 +4,8 @@
 #   wave_W.png         wave height at W against time
 #   deflection_B.png   deflection at B against time (the elastic cases)
 #   deflection_AF.png  the largest |deflection| at A..F against the sensor's height (elastic cases)
+#   impacts_P.png      the enlargements: every impact's window at P (CASE/impacts/impact_NN.csv,
+#                      mpsfem-post impacts) against the time from its peak, one colour a case
 # Usage: study_plots.sh STUDY_DIR PERIOD CASE...   (reads STUDY_DIR/CASE/probes.csv)
 set -eu
 dir=$1 period=$2
@@ -40,6 +42,30 @@ CASES="$*"
 plot pressure_P.png "pressure at P (still-water line, left wall)" "P (Pa)" P_Pa 1
 plot wave_W.png "wave height at W (x = 0.005 m)" "h (m)" W_m 1
 plot deflection_B.png "deflection at B (y = 0.08 m, left wall; outward positive)" "w (mm)" B_m 1000
+# the enlargements of the impacts at P, overlaid
+imp="" lt=0
+for c in $CASES; do
+    lt=$((lt + 1)) first=1
+    for f in "$dir/$c"/impacts/impact_*.csv; do
+        [ -f "$f" ] || continue
+        t=notitle
+        [ $first = 1 ] && t="title '$c'" first=0
+        imp="$imp${imp:+, }'$f' every ::1 using (1000*\$2):3 with lines lt $lt lw 1 $t"
+    done
+done
+if [ -n "$imp" ]; then
+    gnuplot <<GP
+set terminal pngcairo size 900,550 font ",10"
+set termoption noenhanced
+set output '$out/impacts_P.png'
+set datafile separator ','
+set title 'impacts at P: every window, aligned on its peak'
+set xlabel 't - t_peak (ms)'
+set ylabel 'P (Pa)'
+set grid
+plot $imp
+GP
+fi
 # the profile of the largest deflection over A..F
 prof=""
 for c in $CASES; do

@@ -89,7 +89,20 @@ def main(argv):
         for r in rows:
             print("| %d | " % r[0] + " | ".join("%.4g" % x for x in r[1:]) + " |")
         print()
-    for png, what in (("pressure_P.png", "pressure at P"), ("wave_W.png", "wave height at W"),
+    for c in cases:
+        path = os.path.join(sdir, c, "impacts", "impacts.csv")
+        if not os.path.exists(path):
+            continue
+        rows = [l.rstrip("\n").split(",") for l in open(path) if l.strip()]
+        if len(rows) < 2:
+            continue
+        print("## %s: impacts at P (`mpsfem-post impacts`)\n" % c)
+        print("| " + " | ".join(rows[0]) + " |")
+        print("|" + "---|" * len(rows[0]))
+        for r in rows[1:]:
+            print("| " + " | ".join(r) + " |")
+        print()
+    for png, what in (("impacts_P.png", "impacts at P, overlaid"), ("pressure_P.png", "pressure at P"), ("wave_W.png", "wave height at W"),
                       ("deflection_B.png", "deflection at B"), ("deflection_AF.png", "largest deflection at A-F")):
         if os.path.exists(os.path.join(sdir, "plots", png)):
             print("![%s](plots/%s)\n" % (what, png))
