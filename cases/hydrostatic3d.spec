@@ -27,7 +27,7 @@ position = 0.05 0.025 0
 
 [time]
 end = 0.5
-dt = 1e-4                   # s: at 1e-3 the column breaks up by 0.5 s (vrms 0.3 m/s, cases/README.md)
+dt = 1e-4                   # s: at 1e-3 the column breaks up by 0.5 s (vrms 0.3 m/s, docs/results.md)
 output_interval = 0.005
 snapshot_interval = 0.1
 checkpoint_steps = 0

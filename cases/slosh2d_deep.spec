@@ -8,7 +8,7 @@
 #  - Resolved: A = 3.9 l0 at l0 = h / 30.  The measured period error grows as A / l0 falls (the
 #    particle lattice resists sub-spacing motion): at 20 layers -5.7, -5.1, -0.9 and 0.0 % over
 #    the first half period for A = 0.65, 1.3, 2.6 and 3.9 l0; over two periods at A = 46 mm,
-#    -2.8 % at 20 layers and -1.5 % at 30 (cases/README.md, "The period check on the mode's own shape").  A step start (the earlier form of this case) excites
+#    -2.8 % at 20 layers and -1.5 % at 30 (docs/results.md, "The period check on the mode's own shape").  A step start (the earlier form of this case) excites
 #    several modes and its mode-1 amplitude, 1.3 l0, was below that limit.
 #  - Unlike the shallow slosh2d, the period hardly depends on the depth (dT/T = -0.21 dh/h), so an
 #    error in the particle surface's position (l0/2) cannot hide in it.

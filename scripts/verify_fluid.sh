@@ -1,9 +1,9 @@
 # verify_fluid.sh - `make verify`: the fluid checks of `make test` (tests/test_fluid.sh) and,
-# beside them, what is only reported (issue 3; cases/README.md):
+# beside them, what is only reported (issue 3; docs/results.md):
 #  - the paper's own scheme (no hydrostatic split, no shifting) on the deep sloshing tank, at
 #    dt 2.5e-4 s (at the case's 5e-4 s it loses the tank after 1.3 s): reported;
 #  - the shallow slosh2d after its 1 deg roll pulse: a 2 mm wave (0.2 l0), below what the
-#    particles resolve (its period moves by +-6 % with any small change, cases/README.md): run for
+#    particles resolve (its period moves by +-6 % with any small change, docs/results.md): run for
 #    containment, its period reported.
 # The dam-break front is not asserted against Martin & Moyce here: it leads them by up to 17 %,
 # as does an independent solution of the same ideal problem (up to 20 %), so `make test`

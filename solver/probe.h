@@ -5,7 +5,7 @@
  *           surface is at P = 0); 0 when no fluid particle is within R (a dry sensor).  P_j is
  *           the pressure the momentum equation acted with (mps_acting_pressure): under
  *           mps.clamp_negative a negative PPE pressure exerts no force, and the paper's 3-D
- *           tank has them down to -40 kPa at a receding waterline (cases/README.md, "The period
+ *           tank has them down to -40 kPa at a receding waterline (docs/results.md, "The period
  *           check on the mode's own shape..."); the snapshots keep the PPE's own values.  Wall particles are left out: their
  *           PPE pressures near a waterline are not a fluid pressure (a dry sensor would read
  *           them).

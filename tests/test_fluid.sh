@@ -29,7 +29,7 @@
 #    (l0 / 2a = 1.7 % of a: 1.5 % of Z at the first row), and the 30-layer front trails the
 #    60-layer one by up to 2 %.  Against Table 2 itself the front leads by up to 17 %, as
 #    does the independent solution (up to 20 %): that is the experiment's departure from an
-#    instant release (cases/README.md, "The dam break's release against an exact solution"), reported row by row.
+#    instant release (docs/results.md, "The dam break's release against an exact solution"), reported row by row.
 #  - dam break, its first 2 ms (20 steps of 1e-4 s) against the exact incompressible field of
 #    a column released from rest (a Fourier series; tests/fluid_check.py release_exact): the
 #    acting pressure within 3 % (relative L2) and the fluid's mean horizontal velocity within

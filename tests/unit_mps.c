@@ -191,7 +191,7 @@ static double wave_kept(const char *path, double re_lap, double jitter, double s
  * zeroth-order term 2 P_i sum_j (r_ij / r_ij^2) W_ij makes an error proportional to the
  * absolute pressure; the split leaves it only the pressure above the reference level.
  * This checks the force for a given pressure only; what a run's pressures read is in
- * make verify and cases/README.md.
+ * make verify and docs/results.md.
  * Returns the rms of |a - g e_y| over the fluid deeper than 5 l0 and 3 l0 off the walls. */
 static double hydrostatic_accel_error(double split)
 {
