@@ -128,7 +128,7 @@ def main(argv):
             falls = all(peaks[i + 1][1] <= peaks[i][1] for i in range(len(peaks) - 1))
             print("- %s-D: the pressure peaks at P fall as E falls (paper: yes): %s (%s)" % (
                 dim, "yes" if falls else "no", ", ".join("%s %.0f Pa" % cp for cp in peaks)))
-        for c in group:
+        for c in group if dim == "3" else []: # the paper's 3-D finding
             if info[c][1] and abs(float(info[c][1]) - 20e6) < 1:
                 p = mean_after_first(c, "P Pmax Pa")
                 if p is not None:
@@ -144,8 +144,10 @@ def main(argv):
             amps = [(s, a) for s, a in amps if a is not None]
             if amps:
                 top = max(amps, key=lambda sa: sa[1])
-                print("- %s: the sensor that vibrates most (paper: B): %s (%s)" % (
-                    c, top[0], ", ".join("%s %.3g mm" % sa for sa in amps)))
+                want = "B, near the impact (local bulge)" if dim == "3" else \
+                    "the middle of the wall, E-F (global bending; Zhang & Wan 2018)"
+                print("- %s: the sensor that vibrates most (paper: %s): %s (%s)" % (
+                    c, want, top[0], ", ".join("%s %.3g mm" % sa for sa in amps)))
     print("\nThe decay of the vibration after each impact (3-D) and the locality of the bulge are read "
           "from the plots and the ParaView files; they are not checked here.")
     return 0
