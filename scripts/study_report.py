@@ -126,8 +126,8 @@ def main(argv):
         peaks = [(c, p) for c, p in peaks if p is not None]
         if len(peaks) >= 2:
             falls = all(peaks[i + 1][1] <= peaks[i][1] for i in range(len(peaks) - 1))
-            print("- %s-D: the pressure peaks at P fall as E falls (paper: yes): %s (%s)" % (
-                dim, "yes" if falls else "no", ", ".join("%s %.0f Pa" % cp for cp in peaks)))
+            print("- %s-D: the pressure peaks at P fall as E falls (paper%s: yes): %s (%s)" % (
+                dim, "" if dim == "3" else ", in 3-D", "yes" if falls else "no", ", ".join("%s %.0f Pa" % cp for cp in peaks)))
         for c in group if dim == "3" else []: # the paper's 3-D finding
             if info[c][1] and abs(float(info[c][1]) - 20e6) < 1:
                 p = mean_after_first(c, "P Pmax Pa")
@@ -137,8 +137,8 @@ def main(argv):
         waves = [(c, mean_after_first(c, "W range m")) for c in byE]
         waves = [(c, w) for c, w in waves if w is not None]
         if len(waves) >= 2:
-            print("- %s-D: the wave height range at W falls from the rigid tank to the softest (paper: yes): %s (%s)" % (
-                dim, "yes" if waves[-1][1] < waves[0][1] else "no", ", ".join("%s %.3g m" % cw for cw in waves)))
+            print("- %s-D: the wave height range at W falls from the rigid tank to the softest (paper%s: yes): %s (%s)" % (
+                dim, "" if dim == "3" else ", in 3-D", "yes" if waves[-1][1] < waves[0][1] else "no", ", ".join("%s %.3g m" % cw for cw in waves)))
         for c in group:
             amps = [(s, mean_after_first(c, "%s |w|max mm" % s)) for s in "ABCDEF"]
             amps = [(s, a) for s, a in amps if a is not None]
