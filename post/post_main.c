@@ -33,12 +33,20 @@ static int cmd_info(int argc, char **argv);
 static int cmd_impacts(int argc, char **argv);
 
 static const post_cmd CMDS[] = {
-    {"vtk", "RUNDIR [-o OUTDIR] [--fluid-only]", "ParaView files of every snapshot (default OUTDIR: RUNDIR/vtk)",
+    {"vtk", "RUNDIR [-o OUTDIR] [--fluid-only] [--from T0] [--to T1] [--every K]",
+     "ParaView files of the snapshots (default OUTDIR: RUNDIR/vtk)",
      "Writes particles_NNNNNN.vtp (points with pressure, velocity, type, surface, id),\n"
      "structure_<label>_NNNNNN.vtu (plate or beam mesh with deflection) and the collections\n"
      "particles.pvd and structure_<label>.pvd: open a .pvd in ParaView to play the run.\n"
+     "Every snapshot by default; --from/--to/--every choose a subset (the .pvd files list\n"
+     "exactly the files written; files of an earlier conversion in OUTDIR are left alone).\n"
      "  -o, --output OUTDIR   output folder (created if missing)\n"
-     "      --fluid-only      leave out wall and dummy particles (smaller files)\n",
+     "      --fluid-only      leave out wall and dummy particles (smaller files)\n"
+     "      --from T0         only snapshots at simulated time >= T0 s (default: the first)\n"
+     "      --to T1           only snapshots at time <= T1 s (default: the last); a snapshot\n"
+     "                        within 1e-9 s of a bound counts as inside\n"
+     "      --every K         of the snapshots in range, the first and every K-th after it\n"
+     "                        (K a whole number >= 1, default 1)\n",
      cmd_vtk},
     {"probes", "RUNDIR [-o FILE.csv]", "probe history as CSV (default FILE: RUNDIR/probes.csv)",
      "Writes one column per probe (header name_unit, e.g. time_s,P_Pa,W_m,A_m), one row per sample.\n"
@@ -142,24 +150,76 @@ static int parse(const post_cmd *c, int argc, char **argv, const char **out, int
     return -1;
 }
 
+/* a number option: the whole text a finite number; else a usage error (returns 0 on success) */
+static int number_opt(const post_cmd *c, const char *opt, const char *text, double *v, int *rc)
+{
+    char *end, msg[200];
+    *v = strtod(text, &end);
+    if (end == text || *end || !isfinite(*v)) {
+        snprintf(msg, sizeof msg, "option %s: '%s' is not a number", opt, text);
+        *rc = usage_error(c, msg);
+        return 1;
+    }
+    return 0;
+}
+
 static int cmd_vtk(int argc, char **argv)
 {
     const post_cmd *c = find_cmd("vtk");
+    static const struct option opts[] = {{"output", required_argument, 0, 'o'}, {"fluid-only", no_argument, 0, 'f'},
+                                         {"from", required_argument, 0, 'a'},   {"to", required_argument, 0, 'b'},
+                                         {"every", required_argument, 0, 'K'},  {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
     const char *out = NULL;
-    int fluid = 0, rc = parse(c, argc, argv, &out, &fluid);
-    if (rc >= 0)
-        return rc;
+    int fluid = 0, ch, rc = 0;
+    post_vtk_select sel = {-INFINITY, INFINITY, 1};
+    double v;
+    char msg[200];
+    optind = 0;
+    opterr = 0;
+    while ((ch = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
+        const char *opt = argv[optind - 1];
+        switch (ch) {
+        case 'h': cmd_usage(c, stdout); return 0;
+        case 'o': out = optarg; break;
+        case 'f': fluid = 1; break;
+        case 'a':
+            if (number_opt(c, "--from", optarg, &sel.t0, &rc))
+                return rc;
+            break;
+        case 'b':
+            if (number_opt(c, "--to", optarg, &sel.t1, &rc))
+                return rc;
+            break;
+        case 'K':
+            if (number_opt(c, "--every", optarg, &v, &rc))
+                return rc;
+            if (v != floor(v) || v < 1 || v > 1e9)
+                return usage_error(c, "--every must be a whole number >= 1");
+            sel.every = (int)v;
+            break;
+        default:
+            snprintf(msg, sizeof msg, ch == ':' ? "option %s needs a value" : "unknown option %s", opt);
+            return usage_error(c, msg);
+        }
+    }
+    if (sel.t1 < sel.t0) { /* checked after all options: --to may come before --from */
+        snprintf(msg, sizeof msg, "--to %.9g is before --from %.9g", sel.t1, sel.t0);
+        return usage_error(c, msg);
+    }
     if (optind != argc - 1)
         return usage_error(c, "expected one run folder");
     mf_err e;
     mf_err_clear(&e);
     post_vtk_report r;
-    if (post_vtk_run(argv[optind], out, fluid, &r, &e))
+    if (post_vtk_run_select(argv[optind], out, fluid, &sel, &r, &e))
         return fail(&e);
-    printf("wrote %d snapshot%s (%lld particles%s) and %d structure file%s to %s (%.3g MB); open %s/%s\n",
-           r.nsnap, r.nsnap == 1 ? "" : "s", r.npoints, fluid ? ", fluid only" : "", r.nstructfiles,
-           r.nstructfiles == 1 ? "" : "s", r.outdir, (double)r.bytes / 1e6, r.outdir,
-           r.npoints == 0 && r.nstructfiles > 0 ? "structure_*.pvd (no particles in this run)" : "particles.pvd");
+    printf("wrote %d snapshot%s", r.nsnap, r.nsnap == 1 ? "" : "s");
+    if (r.nsnap < r.nsnap_run)
+        printf(" of %d", r.nsnap_run);
+    printf(" (%lld particles%s) and %d structure file%s to %s (%.3g MB); open %s/%s\n", r.npoints,
+           fluid ? ", fluid only" : "", r.nstructfiles, r.nstructfiles == 1 ? "" : "s", r.outdir, (double)r.bytes / 1e6,
+           r.outdir, r.npoints == 0 && r.nstructfiles > 0 ? "structure_*.pvd (no particles in this run)" : "particles.pvd");
     return 0;
 }
 
@@ -179,19 +239,6 @@ static int cmd_probes(int argc, char **argv)
     if (post_probes_run(argv[optind], out, &nrows, &nprobe, path, &e))
         return fail(&e);
     printf("wrote %s: %d probe%s, %d sample%s\n", path, nprobe, nprobe == 1 ? "" : "s", nrows, nrows == 1 ? "" : "s");
-    return 0;
-}
-
-/* a number option: the whole text a finite number; else a usage error (returns 0 on success) */
-static int number_opt(const post_cmd *c, const char *opt, const char *text, double *v, int *rc)
-{
-    char *end, msg[200];
-    *v = strtod(text, &end);
-    if (end == text || *end || !isfinite(*v)) {
-        snprintf(msg, sizeof msg, "option %s: '%s' is not a number", opt, text);
-        *rc = usage_error(c, msg);
-        return 1;
-    }
     return 0;
 }
 

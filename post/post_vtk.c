@@ -6,11 +6,13 @@
 #define _POSIX_C_SOURCE 200809L
 #include "post_vtk.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "h5.h"
 #include "model.h"
 #include "post_io.h"
 
@@ -335,27 +337,94 @@ static mf_status convert_one(const char *snap, const char *outdir, int fluid_onl
     return MF_OK;
 }
 
+/* The simulated time of a snapshot, from its time attribute alone (runio.h schema): choosing
+ * by time must not read the particles of the snapshots it then skips. */
+static mf_status snap_time(const char *path, double *t, mf_err *e)
+{
+    hid_t f;
+    h5_quiet();
+    MF_CHECK(e, h5_open_ro(path, &f, e));
+    mf_status st = h5_attr_get_double(f, ".", "time", t, 1, e);
+    H5Fclose(f);
+    if (st)
+        return MF_ERR(e, MF_EINPUT, "%s has no time attribute: not an mpsfem snapshot", path);
+    return MF_OK;
+}
+
+/* keep[i] = 1 for the snapshots sel selects; *nkeep of them.  Times are read only when sel
+ * bounds them. */
+static mf_status select_snaps(const char *rundir, int n, char **snaps, const post_vtk_select *sel, char *keep,
+                              int *nkeep, mf_err *e)
+{
+    int timed = isfinite(sel->t0) || isfinite(sel->t1), inrange = 0;
+    double tfirst = INFINITY, tlast = -INFINITY;
+    *nkeep = 0;
+    for (int i = 0; i < n; i++) {
+        double t = 0;
+        if (timed) {
+            MF_CHECK(e, snap_time(snaps[i], &t, e));
+            tfirst = t < tfirst ? t : tfirst;
+            tlast = t > tlast ? t : tlast;
+        }
+        keep[i] = 0;
+        if (timed && (t < sel->t0 - POST_VTK_TIME_TOL || t > sel->t1 + POST_VTK_TIME_TOL))
+            continue;
+        keep[i] = inrange++ % sel->every == 0; /* the first in range, then every K-th */
+        *nkeep += keep[i];
+    }
+    if (!*nkeep) { /* only a time range can select nothing: every K keeps the first */
+        char range[128];
+        if (!isfinite(sel->t1))
+            snprintf(range, sizeof range, "time >= %.9g s", sel->t0);
+        else if (!isfinite(sel->t0))
+            snprintf(range, sizeof range, "time <= %.9g s", sel->t1);
+        else
+            snprintf(range, sizeof range, "%.9g <= time <= %.9g s", sel->t0, sel->t1);
+        return MF_ERR(e, MF_EINPUT, "no snapshot of %s has %s (its %d snapshot%s: %.9g .. %.9g s)", rundir, range, n,
+                      n == 1 ? "" : "s", tfirst, tlast);
+    }
+    return MF_OK;
+}
+
 mf_status post_vtk_run(const char *rundir, const char *outdir, int fluid_only, post_vtk_report *r, mf_err *e)
 {
+    return post_vtk_run_select(rundir, outdir, fluid_only, NULL, r, e);
+}
+
+mf_status post_vtk_run_select(const char *rundir, const char *outdir, int fluid_only, const post_vtk_select *sel,
+                              post_vtk_report *r, mf_err *e)
+{
+    const post_vtk_select all = {-INFINITY, INFINITY, 1};
+    if (!sel)
+        sel = &all;
+    if (sel->every < 1 || !(sel->t0 <= sel->t1))
+        return MF_ERR(e, MF_EINPUT, "bad snapshot selection: every %d, time %g .. %g s", sel->every, sel->t0, sel->t1);
     memset(r, 0, sizeof *r);
     if (outdir)
         snprintf(r->outdir, sizeof r->outdir, "%s", outdir);
     else if (!join(r->outdir, sizeof r->outdir, rundir, "vtk"))
         return MF_ERR(e, MF_EIO, "run folder name too long: %.200s...", rundir);
-    int n;
+    int n, nkeep = 0;
     char **snaps;
     MF_CHECK(e, runio_list_snapshots(rundir, &n, &snaps, e));
+    r->nsnap_run = n;
     series ser[MAX_SERIES];
     int nser = 0;
     mf_status st = MF_OK;
+    char *keep = NULL;
     if (!n)
         st = MF_ERR(e, MF_EINPUT, "no snapshots in %s/snap (snap_NNNNNN.h5); is time.snapshot_interval 0?", rundir);
+    if (!st && !(keep = mf_calloc(e, (size_t)n, 1, "snapshot selection")))
+        st = MF_ENOMEM;
+    if (!st)
+        st = select_snaps(rundir, n, snaps, sel, keep, &nkeep, e);
     if (!st)
         st = post_mkdirs(r->outdir, e);
-    if (!st && !(st = series_init(&ser[0], "", n, e)))
+    if (!st && !(st = series_init(&ser[0], "", nkeep, e)))
         nser = 1;
     for (int i = 0; i < n && !st; i++)
-        st = convert_one(snaps[i], r->outdir, fluid_only, ser, &nser, n, r, e);
+        if (keep[i])
+            st = convert_one(snaps[i], r->outdir, fluid_only, ser, &nser, nkeep, r, e);
     for (int j = 0; j < nser && !st; j++) {
         char name[RUNIO_NAME_MAX + 32], path[POST_PATH_MAX];
         if (j == 0)
@@ -369,6 +438,7 @@ mf_status post_vtk_run(const char *rundir, const char *outdir, int fluid_only, p
     }
     for (int j = 0; j < nser; j++)
         series_free(&ser[j]);
+    free(keep);
     runio_paths_free(n, &snaps);
     return st ? mf_err_frame(e, __FILE__, __LINE__, __func__) : MF_OK;
 }

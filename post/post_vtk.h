@@ -22,8 +22,20 @@
 #include "err.h"
 #include "runio.h"
 
+/* Which snapshots to convert (mpsfem-post vtk --from/--to/--every): those with
+ * t0 <= time <= t1 (within POST_VTK_TIME_TOL), and of those, in index order, the first and then
+ * every `every`-th one (every >= 1). */
+typedef struct post_vtk_select {
+    double t0, t1;                  /* s; -INFINITY / INFINITY: no bound */
+    int every;
+} post_vtk_select;
+/* Snapshot times are sums of time steps (0.1 may be stored as 0.09999999999999); a bound the
+ * user copied from printed times must still include that snapshot. */
+#define POST_VTK_TIME_TOL 1e-9
+
 typedef struct post_vtk_report {
     int nsnap;                      /* snapshots converted */
+    int nsnap_run;                  /* snapshots in the run (converted or not) */
     int nstructfiles;               /* .vtu files written */
     long long npoints;              /* particles written, all snapshots */
     unsigned long long bytes;       /* bytes written, all files */
@@ -33,6 +45,11 @@ typedef struct post_vtk_report {
 /* Convert every snapshot of rundir into outdir (NULL: RUNDIR/vtk; created if missing).
  * MF_EINPUT when the run has no snapshot, MF_EIO on read/write failures. */
 mf_status post_vtk_run(const char *rundir, const char *outdir, int fluid_only, post_vtk_report *r, mf_err *e);
+/* The same for the snapshots sel selects (NULL: all).  MF_EINPUT, before anything is written,
+ * when none is selected; only then are the times read (the time attribute alone, so
+ * skipped snapshots cost no particle reads). */
+mf_status post_vtk_run_select(const char *rundir, const char *outdir, int fluid_only, const post_vtk_select *sel,
+                              post_vtk_report *r, mf_err *e);
 
 /* One snapshot's particles as .vtp (fluid_only: types 0 and 3 only); *npoints, *bytes may be NULL. */
 mf_status post_vtk_particles(const char *path, const runio_snapdata *d, int fluid_only, long long *npoints,

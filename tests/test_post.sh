@@ -234,3 +234,63 @@ done
 [ "$rcs" = "2 12 12 12 12 12 12 12 1" ] && ok "impacts: bad options exit 2 with a usage line" || ko "impacts: bad options" "$rcs"
 "$POST" impacts --help | grep -q "^usage: mpsfem-post impacts" && "$POST" --help | grep -q "^  impacts RUNDIR" \
     && ok "mpsfem-post impacts --help, listed in mpsfem-post --help" || ko "mpsfem-post impacts --help" "no usage"
+
+# ---- vtk subsets: --from/--to/--every on the 3-D synthetic run (snapshots at 0, 0.05, 0.1 s,
+# structures left and right in each): the files written, the .pvd entries (file and time), and
+# VTK's readers on them
+pvdlist() { sed -n 's/.*timestep="\([^"]*\)".*file="\([^"]*\)".*/\2@\1/p' "$1" | tr '\n' ' '; }
+vtklist() { (cd "$1" && ls | tr '\n' ' '); }
+CHECKS2=$TMP/checks2
+: >"$CHECKS2"
+"$POST" vtk "$TMP/run3" -o "$TMP/ev2" --every 2 >"$TMP/out" 2>"$TMP/err"; rc=$?
+want="particles.pvd particles_000000.vtp particles_000002.vtp structure_left.pvd structure_left_000000.vtu structure_left_000002.vtu structure_right.pvd structure_right_000000.vtu structure_right_000002.vtu "
+[ $rc -eq 0 ] && [ "$(vtklist "$TMP/ev2")" = "$want" ] && grep -q "^wrote 2 snapshots of 3 " "$TMP/out" \
+    && ok "vtk --every 2: snapshots 0 and 2 only" || ko "vtk --every 2" "rc $rc: $(vtklist "$TMP/ev2") $(cat "$TMP/out" "$TMP/err")"
+[ "$(pvdlist "$TMP/ev2/particles.pvd")" = "particles_000000.vtp@0 particles_000002.vtp@0.1 " ] \
+    && [ "$(pvdlist "$TMP/ev2/structure_right.pvd")" = "structure_right_000000.vtu@0 structure_right_000002.vtu@0.1 " ] \
+    && ok "vtk --every 2: the .pvd files list those two, at 0 and 0.1 s" \
+    || ko "vtk --every 2: .pvd entries" "$(pvdlist "$TMP/ev2/particles.pvd") / $(pvdlist "$TMP/ev2/structure_right.pvd")"
+for f in particles structure_left structure_right; do echo "pvd $TMP/ev2/$f.pvd --times 0 0.1" >>"$CHECKS2"; done
+"$POST" vtk "$TMP/run3" -o "$TMP/ft" --from 0.04 --to 0.1 >"$TMP/out" 2>"$TMP/err"; rc=$?
+want="particles.pvd particles_000001.vtp particles_000002.vtp structure_left.pvd structure_left_000001.vtu structure_left_000002.vtu structure_right.pvd structure_right_000001.vtu structure_right_000002.vtu "
+[ $rc -eq 0 ] && [ "$(vtklist "$TMP/ft")" = "$want" ] \
+    && [ "$(pvdlist "$TMP/ft/particles.pvd")" = "particles_000001.vtp@0.05 particles_000002.vtp@0.1 " ] \
+    && [ "$(pvdlist "$TMP/ft/structure_left.pvd")" = "structure_left_000001.vtu@0.05 structure_left_000002.vtu@0.1 " ] \
+    && ok "vtk --from 0.04 --to 0.1: snapshots 1 and 2, the .pvd files at 0.05 and 0.1 s" \
+    || ko "vtk --from 0.04 --to 0.1" "rc $rc: $(vtklist "$TMP/ft") $(pvdlist "$TMP/ft/particles.pvd") $(cat "$TMP/err")"
+for f in particles structure_left structure_right; do echo "pvd $TMP/ft/$f.pvd --times 0.05 0.1" >>"$CHECKS2"; done
+echo "vtp $TMP/ft/particles_000001.vtp --points 360 --pressure-is-id-plus 1000" >>"$CHECKS2"
+# bounds are inclusive; --every counts from the first snapshot in range; option order is free
+"$POST" vtk "$TMP/run3" -o "$TMP/one" --to 0.05 --from 0.05 >/dev/null 2>"$TMP/err"; rc1=$?
+"$POST" vtk "$TMP/run3" -o "$TMP/fe" --every 2 --from 0.01 >/dev/null 2>>"$TMP/err"; rc2=$?
+"$POST" vtk "$TMP/run3" -o "$TMP/e9" --every 9 --fluid-only >/dev/null 2>>"$TMP/err"; rc3=$?
+[ $rc1 -eq 0 ] && [ "$(pvdlist "$TMP/one/particles.pvd")" = "particles_000001.vtp@0.05 " ] \
+    && [ $rc2 -eq 0 ] && [ "$(pvdlist "$TMP/fe/particles.pvd")" = "particles_000001.vtp@0.05 " ] \
+    && [ $rc3 -eq 0 ] && [ "$(pvdlist "$TMP/e9/structure_left.pvd")" = "structure_left_000000.vtu@0 " ] \
+    && [ "$(ls "$TMP/e9" | wc -l)" -eq 6 ] \
+    && ok "vtk: --from = --to picks one snapshot, --every counts from the first in range, --every 9 keeps the first" \
+    || ko "vtk subset corner cases" "rc $rc1 $rc2 $rc3: $(pvdlist "$TMP/one/particles.pvd") / $(pvdlist "$TMP/fe/particles.pvd") / $(vtklist "$TMP/e9") $(cat "$TMP/err")"
+echo "pvd $TMP/one/particles.pvd --times 0.05" >>"$CHECKS2"
+snapinfo "$TMP/run3/snap/snap_000000.h5" || ko "info snapshot 0" "$(cat "$TMP/err")"
+echo "vtp $TMP/e9/particles_000000.vtp --points $((NFLUID + NESC)) --type 0 3 --pressure-is-id-plus 0" >>"$CHECKS2"
+if "$PY" tests/vtk_check.py - <"$CHECKS2" >"$TMP/py.out" 2>"$TMP/py.err"; then
+    cat "$TMP/py.out"
+else
+    cat "$TMP/py.out"
+    grep -q '^FAIL ' "$TMP/py.out" || ko "vtk_check.py on the subsets" "exit code $?: $(tail -n 3 "$TMP/py.err")"
+fi
+# bad selections: exit 2, the error on the first line, nothing written
+rcs=""
+for bad in "--every 0" "--every 1.5" "--every x" "--every" "--from x" "--to 1e" "--to 0 --from 0.1" "--from nan"; do
+    rm -rf "$TMP/badsel"
+    "$POST" vtk "$TMP/run3" -o "$TMP/badsel" $bad >/dev/null 2>"$TMP/err"; rcs="$rcs$? $(head -n 1 "$TMP/err" | grep -c '^mpsfem-post: error: vtk: ')$([ -e "$TMP/badsel" ] && echo w) "
+done
+"$POST" vtk "$TMP/run3" -o "$TMP/badsel" --to 0 --from 0.1 >/dev/null 2>"$TMP/err"
+grep -qx "mpsfem-post: error: vtk: --to 0 is before --from 0.1" "$TMP/err"; rcto=$?
+[ "$rcs" = "2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 " ] && [ $rcto -eq 0 ] \
+    && ok "vtk: bad --every/--from/--to exit 2 with an error line, write nothing" || ko "vtk: bad selections" "$rcs; $(cat "$TMP/err")"
+"$POST" vtk "$TMP/run3" -o "$TMP/badsel" --from 0.2 >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "no snapshot of $TMP/run3 has time >= 0.2 s (its 3 snapshots: 0 .. 0.1 s)" && [ ! -e "$TMP/badsel" ] \
+    && ok "vtk: a time range without snapshots: exit 2, one line, nothing written" || ko "vtk: empty time range" "rc $rc: $(cat "$TMP/err")"
+"$POST" vtk --help | grep -q -- "--every K" && "$POST" --help | grep -q -- "--from T0" \
+    && ok "vtk --help documents --from/--to/--every" || ko "vtk --help" "no --every"
