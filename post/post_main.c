@@ -15,6 +15,7 @@
 #include "post_io.h"
 #include "post_probes.h"
 #include "post_vtk.h"
+#include "post_wall.h"
 #include "runio.h"
 
 static const char *PROG = "mpsfem-post";
@@ -31,6 +32,7 @@ static int cmd_vtk(int argc, char **argv);
 static int cmd_probes(int argc, char **argv);
 static int cmd_info(int argc, char **argv);
 static int cmd_impacts(int argc, char **argv);
+static int cmd_wall(int argc, char **argv);
 
 static const post_cmd CMDS[] = {
     {"vtk", "RUNDIR [-o OUTDIR] [--fluid-only] [--from T0] [--to T1] [--every K]",
@@ -80,6 +82,17 @@ static const post_cmd CMDS[] = {
      "                      pressure, at least 1 Pa)\n"
      "  -o, --output OUTDIR output folder (created if missing)\n",
      cmd_impacts},
+    {"wall", "RUNDIR [-o OUTDIR]", "each elastic structure at its largest deflection, CSV (RUNDIR/wall)",
+     "For every structure with a mesh, finds the snapshot where the largest |deflection| over its\n"
+     "nodes is greatest (ties: the earliest) and writes OUTDIR/wall_<label>.csv, one row per\n"
+     "node in node order (node (i, j) = j (nu + 1) + i):\n"
+     "  plates  u_m,v_m,w_m  with a blank line after each row of constant v, so that gnuplot's\n"
+     "                       splot 'wall_<label>.csv' using 1:2:3 with pm3d draws the surface\n"
+     "  beams   u_m,w_m\n"
+     "u, v: the node's place in the rest plane, from node 0 along the mesh (whatever the roll);\n"
+     "w: its deflection.  Prints one line per structure: the largest |w|, its time and snapshot.\n"
+     "  -o, --output OUTDIR   output folder (created if missing)\n",
+     cmd_wall},
 };
 #define NCMDS ((int)(sizeof CMDS / sizeof CMDS[0]))
 
@@ -316,6 +329,39 @@ static int cmd_impacts(int argc, char **argv)
         printf("; removed %d impact_NN.csv of an earlier run", r.nstale);
     printf("\n");
     post_impacts_found_release(&r.found);
+    return 0;
+}
+
+static int cmd_wall(int argc, char **argv)
+{
+    const post_cmd *c = find_cmd("wall");
+    const char *out = NULL;
+    int rc = parse(c, argc, argv, &out, NULL);
+    if (rc >= 0)
+        return rc;
+    if (optind != argc - 1)
+        return usage_error(c, "expected one run folder");
+    mf_err e;
+    mf_err_clear(&e);
+    post_wall_report *r = malloc(sizeof *r);
+    if (!r) {
+        fprintf(stderr, "%s: error: out of memory\n", PROG);
+        return MF_ENOMEM;
+    }
+    if (post_wall_run(argv[optind], out, r, &e)) {
+        free(r);
+        return fail(&e);
+    }
+    for (int k = 0; k < r->n; k++) {
+        const post_wall_item *it = &r->item[k];
+        printf("wall %s: largest |w| = %.9g m at t = %.9g s (snapshot %d); %s/wall_%s.csv, ", it->label, it->wmax,
+               it->time, it->snap, r->outdir, it->label);
+        if (it->nv)
+            printf("%d x %d nodes\n", it->nu + 1, it->nv + 1);
+        else
+            printf("%d nodes\n", it->nu + 1);
+    }
+    free(r);
     return 0;
 }
 

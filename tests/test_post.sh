@@ -294,3 +294,112 @@ grep -qx "mpsfem-post: error: vtk: --to 0 is before --from 0.1" "$TMP/err"; rcto
     && ok "vtk: a time range without snapshots: exit 2, one line, nothing written" || ko "vtk: empty time range" "rc $rc: $(cat "$TMP/err")"
 "$POST" vtk --help | grep -q -- "--every K" && "$POST" --help | grep -q -- "--from T0" \
     && ok "vtk --help documents --from/--to/--every" || ko "vtk --help" "no --every"
+
+# ---- wall: each structure at its largest deflection.  The clamped plate alone
+# (cases/plate_clamped.spec: 50 x 12 elements, 51 x 13 nodes; its static start, then free
+# vibration) with 6 snapshots over 0.05 s; the expected snapshot and |w| from `mpsfem-post info`
+WR=$TMP/plate
+if ! "$BIN/mpsfem-pre" cases/plate_clamped.spec -o "$TMP/plate.h5" --quiet >"$TMP/out" 2>"$TMP/err" ||
+    ! "$BIN/mpsfem-solver" "$TMP/plate.h5" -o "$WR" --set time.snapshot_interval=0.01 --set time.end=0.05 --quiet >"$TMP/out" 2>"$TMP/err"; then
+    ko "wall: clamped-plate run" "$(cat "$TMP/err")"
+fi
+# largest of max(|min|, |max|) of the deflection range over the snapshots (the first on ties):
+# "W T N" for structure $2 of the run folder $1
+wall_expect() {
+    for f in "$1"/snap/snap_*.h5; do "$POST" info "$f"; done | awk -v name="$2:" '
+        $1 == "snapshot" { n = $2; sub(/.*snap_0*/, "", n); sub(/\.h5$/, "", n); if (n == "") n = 0 }
+        $1 == "time" { t = $2 }
+        $1 == "structure" && $2 == name { for (i = 1; i < NF; i++) if ($i == "deflection") { a = $(i + 1); b = $(i + 3) }
+            sub(/^-/, "", a); sub(/^-/, "", b); m = a + 0 > b + 0 ? a : b # strings: as printed, %.9g
+            if (!seen || m + 0 > best + 0) { best = m; bt = t; bn = n; seen = 1 } }
+        END { print best, bt, bn }'
+}
+# checks a wall CSV: prints why it is wrong (nothing when right).  $1 file, $2 nodes along u,
+# $3 along v (1: a beam), $4 the expected largest |w|, $5 u span, $6 v span
+wall_csv_check() {
+    awk -F, -v nu="$2" -v nv="$3" -v W="$4" -v lu="$5" -v lv="$6" '
+        function abs(x) { return x < 0 ? -x : x }
+        NR == 1 { want = nv > 1 ? "u_m,v_m,w_m" : "u_m,w_m"; if ($0 != want) print "header " $0; next }
+        $0 == "" { blank++; if (k % nu) print "blank line inside a row, after " k " rows"; next }
+        { k++; nf = nv > 1 ? 3 : 2; if (NF != nf) print "row " k ": " NF " fields"
+          i = (k - 1) % nu; j = int((k - 1) / nu); w = $nf
+          if (abs($1 - i * lu / (nu - 1)) > 1e-12) print "row " k ": u " $1 " for node i = " i
+          if (nv > 1 && abs($2 - j * lv / (nv - 1)) > 1e-12) print "row " k ": v " $2 " for node j = " j
+          if (abs(w) > big) { big = abs(w); bi = k } }
+        END { if (k != nu * nv) print k " rows, want " nu * nv
+              if (blank != (nv > 1 ? nv - 1 : 0)) print blank " blank lines"
+              if (big != W) print "largest |w| " big " (row " bi "), want " W }' "$1"
+}
+set -- $(wall_expect "$WR" wall)
+"$POST" wall "$WR" >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ $rc -eq 0 ] && [ ! -s "$TMP/err" ] && [ "$(cat "$TMP/out")" = "wall wall: largest |w| = $1 m at t = $2 s (snapshot $3); $WR/wall/wall_wall.csv, 51 x 13 nodes" ] \
+    && ok "wall: the plate's snapshot of largest |w| ($1 m at $2 s, snapshot $3), one summary line" \
+    || ko "wall: clamped plate" "rc $rc, want $*: $(cat "$TMP/out" "$TMP/err")"
+why=$(wall_csv_check "$WR/wall/wall_wall.csv" 51 13 "$1" 0.5 0.12)
+[ -z "$why" ] && [ "$(wc -l <"$WR/wall/wall_wall.csv")" -eq 676 ] \
+    && ok "wall: wall_wall.csv is u_m,v_m,w_m, 663 rows on the 0.5 x 0.12 m grid, blank lines between v rows, max |w| = info's" \
+    || ko "wall: plate CSV" "$why"
+# the static start alone: a long clamped plate (b/a = 4.17) bends nearly cylindrically, its
+# deflection along the mid-line v = 0.06 m two flat humps at u = 0.17 and 0.33 m, the centre
+# 0.2 % below them: the largest |w| is at the first hump, the row mirror-symmetric in u
+mkdir -p "$TMP/plate0/snap" && cp "$WR/snap/snap_000000.h5" "$TMP/plate0/snap/"
+set -- $(wall_expect "$TMP/plate0" wall)
+"$POST" wall "$TMP/plate0" -o "$TMP/plate0/w" >"$TMP/out" 2>"$TMP/err"; rc=$?
+why=$(wall_csv_check "$TMP/plate0/w/wall_wall.csv" 51 13 "$1" 0.5 0.12)
+where=$(awk -F, -v W="$1" 'NR > 1 && $3 == W && !c { c = $1 "," $2 } $2 == 0.06 { w[k++] = $3 }
+    END { for (i = 0; i < 51; i++) if ((w[i] - w[50 - i]) ^ 2 > (1e-9 * W) ^ 2) bad = bad " " i; print c (bad ? " not symmetric at" bad : "") }' "$TMP/plate0/w/wall_wall.csv")
+[ $rc -eq 0 ] && [ -z "$why" ] && [ "$where" = "0.17,0.06" ] && grep -q "largest |w| = $1 m at t = 0 s (snapshot 0)" "$TMP/out" \
+    && ok "wall -o: the static start's largest |w| $1 m on the mid-line at u = 0.17 m, the mid-line symmetric" \
+    || ko "wall: static start" "rc $rc, at '$where': $why $(cat "$TMP/out" "$TMP/err")"
+# the tank rolls: node positions are earth-frame; the same snapshots with every structure
+# turned and moved rigidly (a different motion per snapshot) give the same CSV (u, v to 1e-12)
+cp -r "$WR" "$TMP/rolled" && rm -rf "$TMP/rolled/wall"
+/usr/bin/python3 - "$TMP"/rolled/snap/*.h5 <<'PY' || ko "wall: rolled copy" "h5py failed"
+import sys, math, h5py, numpy as np
+for k, path in enumerate(sys.argv[1:]):
+    a, b = 0.3 + 0.2 * k, -0.7 + 0.1 * k
+    rx = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+    rz = np.array([[math.cos(b), -math.sin(b), 0], [math.sin(b), math.cos(b), 0], [0, 0, 1]])
+    with h5py.File(path, "r+") as f:
+        for g in f["structures"].values():
+            g["nodes"][...] = g["nodes"][...] @ (rz @ rx).T + np.array([0.45, -0.2 * k, 0.1])
+PY
+"$POST" wall "$TMP/rolled" >"$TMP/out" 2>"$TMP/err"; rc=$?
+d=$(paste -d, "$WR/wall/wall_wall.csv" "$TMP/rolled/wall/wall_wall.csv" | awk -F, 'function abs(x) { return x < 0 ? -x : x }
+    NR > 1 && NF == 6 { e = abs($1 - $4) + abs($2 - $5); if (e > m) m = e; if ($3 != $6) w++ } END { print m + 0, w + 0 }')
+[ $rc -eq 0 ] && [ "$(wc -l <"$TMP/rolled/wall/wall_wall.csv")" -eq 676 ] && awk -v d="$d" 'BEGIN { split(d, x, " "); exit !(x[1] < 1e-12 && x[2] == 0) }' \
+    && ok "wall: rolled and moved node positions give the same u, v (max difference ${d% *} m) and w" \
+    || ko "wall: rolled nodes" "rc $rc, differences $d: $(cat "$TMP/err")"
+# a 2-D run with two beams (cases/tank2d_e20.spec, coarse, 5 ms)
+BR=$TMP/beam
+if ! "$BIN/mpsfem-pre" cases/tank2d_e20.spec -o "$TMP/beam.h5" --set fluid.spacing=0.02 --quiet >"$TMP/out" 2>"$TMP/err" ||
+    ! "$BIN/mpsfem-solver" "$TMP/beam.h5" -o "$BR" --set time.end=0.005 --set time.snapshot_interval=0.001 \
+        --set time.checkpoint_steps=0 --quiet >"$TMP/out" 2>"$TMP/err"; then
+    ko "wall: 2-D beam run" "$(cat "$TMP/err")"
+fi
+"$POST" wall "$BR" >"$TMP/out" 2>"$TMP/err"; rc=$?
+for s in left right; do
+    set -- $(wall_expect "$BR" $s)
+    why=$(wall_csv_check "$BR/wall/wall_$s.csv" 51 1 "$1" 0.5 0)
+    [ $rc -eq 0 ] && [ -z "$why" ] && [ "$(wc -l <"$BR/wall/wall_$s.csv")" -eq 52 ] \
+        && grep -qx "wall $s: largest |w| = $1 m at t = $2 s (snapshot $3); $BR/wall/wall_$s.csv, 51 nodes" "$TMP/out" \
+        && ok "wall: 2-D beam $s: u_m,w_m, 51 rows over 0.5 m, largest |w| $1 m at $2 s = info's" \
+        || ko "wall: 2-D beam $s" "rc $rc: $why $(cat "$TMP/out" "$TMP/err")"
+done
+# errors: no snapshot, no elastic structure (exit 2, one line, nothing written), no run folder
+"$POST" wall "$TMP/empty" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "no snapshots in $TMP/empty/snap" && [ ! -e "$TMP/empty/wall" ] \
+    && ok "wall on a run without snapshots: exit 2, one line" || ko "wall without snapshots" "rc $rc: $(cat "$TMP/err")"
+mkdir -p "$TMP/nowall/snap" && cp "$TMP/run3/snap/snap_000000.h5" "$TMP/nowall/snap/"
+/usr/bin/python3 -c 'import sys, h5py; f = h5py.File(sys.argv[1], "r+"); del f["structures"]' "$TMP/nowall/snap/snap_000000.h5"
+"$POST" wall "$TMP/nowall" >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && errline "no elastic structure in the 1 snapshot of $TMP/nowall" && [ ! -e "$TMP/nowall/wall" ] \
+    && ok "wall on a run without elastic structures: exit 2, one line, nothing written" || ko "wall without structures" "rc $rc: $(cat "$TMP/err")"
+"$POST" wall "$TMP/nope" >/dev/null 2>"$TMP/err"; rc1=$?
+"$POST" wall "$WR" -o "$TMP/afile/w" >/dev/null 2>"$TMP/err2"; rc2=$?
+"$POST" wall "$WR" --fluid-only >/dev/null 2>"$TMP/err3"; rc3=$?
+[ $rc1 -eq 3 ] && errline "cannot read the snapshot folder $TMP/nope/snap" && [ $rc2 -eq 3 ] && grep -q "a file of that name is in the way" "$TMP/err2" \
+    && [ $rc3 -eq 2 ] && grep -q "^mpsfem-post: error: wall: unknown option --fluid-only" "$TMP/err3" \
+    && ok "wall: missing run exit 3, impossible folder exit 3, bad option exit 2" || ko "wall errors" "rc $rc1 $rc2 $rc3"
+! ls "$WR"/wall/*.tmp* >/dev/null 2>&1 && "$POST" wall --help | grep -q "^usage: mpsfem-post wall" && "$POST" --help | grep -q "^  wall RUNDIR" \
+    && ok "wall: no temporary files left; --help, listed in mpsfem-post --help" || ko "wall --help" "no usage or tmp files"
