@@ -89,10 +89,11 @@ test:
 	@sh tests/run.sh
 
 # the study pipeline (pipelines/study.mk) scaled to about 10 minutes on 2 cores: the 2-D tank,
-# rigid and with E = 20 MPa walls, at l0 = 0.008 m over three roll periods, two runs at once
+# rigid and with E = 20 MPa walls, at l0 = 0.008 m over two roll periods, two runs at once (the
+# E = 20 MPa strip passes 30 % of its span at t = 4.3 s: docs/results.md, "The coupling")
 DEMO_CASES ?= tank2d_rigid tank2d_e20
 demo: all
-	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.008 END=4.9 THREADS=1
+	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.008 END=3.3 THREADS=1
 
 bench: all
 	@sh scripts/bench.sh

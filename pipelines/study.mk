@@ -41,7 +41,7 @@ study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
 STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
-               $(STUDY_DIR)/$(c)/impacts.done)
+               $(STUDY_DIR)/$(c)/impacts.done $(STUDY_DIR)/$(c)/wall.done)
 
 .PHONY: study study-report FORCE
 study: $(STUDY_DIR)/report.md
@@ -80,6 +80,10 @@ $(STUDY_DIR)/%/cycles.txt: $(STUDY_DIR)/%/run.done scripts/cycle_stats.py
 # the impacts at P (mpsfem-post impacts: peaks per roll cycle, their windows)
 $(STUDY_DIR)/%/impacts.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)$(BIN)/mpsfem-post impacts $(@D)/run --period $(PERIOD) -o $(@D)/impacts >/dev/null && touch $@
+# each elastic wall at its largest deflection (mpsfem-post wall; nothing for a rigid tank)
+$(STUDY_DIR)/%/wall.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
+	$(Q)rm -rf $(@D)/wall && { ! grep -q '^structure_' $(@D)/run/summary.txt || \
+	    $(BIN)/mpsfem-post wall $(@D)/run -o $(@D)/wall >/dev/null; } && touch $@
 $(STUDY_DIR)/%/vtk.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk >/dev/null && touch $@
 

@@ -4,6 +4,8 @@
 #   wave_W.png         wave height at W against time
 #   deflection_B.png   deflection at B against time (the elastic cases)
 #   deflection_AF.png  the largest |deflection| at A..F against the sensor's height (elastic cases)
+#   wall_<case>_<label>.png  each elastic wall at its largest deflection (CASE/wall/*.csv,
+#                      mpsfem-post wall): w along the beam, or a map over the plate
 #   impacts_P.png      the enlargements: every impact's window at P (CASE/impacts/impact_NN.csv,
 #                      mpsfem-post impacts) against the time from its peak, one colour a case
 # Usage: study_plots.sh STUDY_DIR PERIOD CASE...   (reads STUDY_DIR/CASE/probes.csv)
@@ -66,6 +68,41 @@ set grid
 plot $imp
 GP
 fi
+# each elastic wall at its largest deflection
+for c in $CASES; do
+    for f in "$dir/$c"/wall/wall_*.csv; do
+        [ -f "$f" ] || continue
+        w=$(basename "$f" .csv)
+        w=${w#wall_}
+        if head -1 "$f" | grep -q v_m; then
+            gnuplot <<GP
+set terminal pngcairo size 900,400 font ",10"
+set termoption noenhanced
+set output '$out/wall_${c}_$w.png'
+set datafile separator ','
+set title '$c, wall $w at its largest deflection (mm, outward positive)'
+set xlabel 'u (m)'
+set ylabel 'v (m)'
+set view map
+set size ratio -1
+set palette rgb 33,13,10
+splot '$f' every ::1 using 1:2:(1000*\$3) with pm3d notitle
+GP
+        else
+            gnuplot <<GP
+set terminal pngcairo size 700,500 font ",10"
+set termoption noenhanced
+set output '$out/wall_${c}_$w.png'
+set datafile separator ','
+set title '$c, wall $w at its largest deflection'
+set xlabel 'w (mm, outward positive)'
+set ylabel 'height along the wall (m)'
+set grid
+plot '$f' every ::1 using (1000*\$2):1 with linespoints notitle
+GP
+        fi
+    done
+done
 # the profile of the largest deflection over A..F
 prof=""
 for c in $CASES; do

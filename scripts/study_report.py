@@ -106,6 +106,10 @@ def main(argv):
                       ("deflection_B.png", "deflection at B"), ("deflection_AF.png", "largest deflection at A-F")):
         if os.path.exists(os.path.join(sdir, "plots", png)):
             print("![%s](plots/%s)\n" % (what, png))
+    walls = sorted(f for f in os.listdir(os.path.join(sdir, "plots")) if f.startswith("wall_") and f.endswith(".png")) \
+        if os.path.isdir(os.path.join(sdir, "plots")) else []
+    for f in walls:
+        print("![%s](plots/%s)\n" % (f[5:-4].replace("_", " "), f))
     print("## The paper's findings, on these numbers\n")
     print("Over the cycles after the first (the start ramp); a finding needs the cases it compares.\n")
 
