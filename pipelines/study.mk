@@ -22,6 +22,9 @@
 #   CKPT_STEPS   steps between checkpoints                             (the case's)
 #   STUDY_ROOT   folder of the studies                                 (runs)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
+#   PLOTS        png or svg                                            (png)
+#   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
+#                VTK_EVERY-th of them (mpsfem-post vtk --from --to --every)   (all)
 # Changing SPACING_* rebuilds the models and restarts their runs; raising END continues
 # finished runs from their last checkpoint.
 
@@ -35,6 +38,10 @@ CKPT_SECONDS ?= 120
 CKPT_STEPS   ?=
 STUDY_ROOT   ?= runs
 PERIOD       ?= 1.6312
+PLOTS        ?= png
+VTK_FROM     ?=
+VTK_TO       ?=
+VTK_EVERY    ?=
 
 STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
@@ -85,12 +92,16 @@ $(STUDY_DIR)/%/wall.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)rm -rf $(@D)/wall && { ! grep -q '^structure_' $(@D)/run/summary.txt || \
 	    $(BIN)/mpsfem-post wall $(@D)/run -o $(@D)/wall >/dev/null; } && touch $@
 $(STUDY_DIR)/%/vtk.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
-	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk >/dev/null && touch $@
+	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk $(if $(VTK_FROM),--from $(VTK_FROM)) \
+	    $(if $(VTK_TO),--to $(VTK_TO)) $(if $(VTK_EVERY),--every $(VTK_EVERY)) >/dev/null && touch $@
 
 # the study's plots and report, from every case's outputs
-$(STUDY_DIR)/plots.done: $(STUDY_POST) scripts/study_plots.sh
-	$(Q)sh scripts/study_plots.sh $(STUDY_DIR) $(PERIOD) $(STUDY_CASES) && touch $@
-$(STUDY_DIR)/report.md: $(STUDY_DIR)/plots.done scripts/study_report.py
+$(STUDY_DIR)/plots.params: FORCE
+	@mkdir -p $(@D)
+	@v="plots=$(PLOTS) cases=$(STUDY_CASES)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
+$(STUDY_DIR)/plots.done: $(STUDY_POST) $(STUDY_DIR)/plots.params scripts/study_plots.sh
+	$(Q)PLOTS=$(PLOTS) sh scripts/study_plots.sh $(STUDY_DIR) $(PERIOD) $(STUDY_CASES) && touch $@
+$(STUDY_DIR)/report.md: $(STUDY_DIR)/plots.done $(STUDY_DIR)/plots.params scripts/study_report.py
 	$(Q)/usr/bin/python3 scripts/study_report.py $(STUDY_DIR) $(PERIOD) $(STUDY_CASES) > $@.tmp && mv $@.tmp $@
 
 FORCE:

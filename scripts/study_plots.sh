@@ -1,5 +1,5 @@
-# study_plots.sh - the plots of a study (pipelines/study.mk), PNG with gnuplot, each comparing the
-# cases on shared axes:
+# study_plots.sh - the plots of a study (pipelines/study.mk), PNG (SVG with PLOTS=svg) with gnuplot,
+# each comparing the cases on shared axes:
 #   pressure_P.png     pressure at the probe P against time
 #   wave_W.png         wave height at W against time
 #   deflection_B.png   deflection at B against time (the elastic cases)
@@ -8,12 +8,15 @@
 #                      mpsfem-post wall): w along the beam, or a map over the plate
 #   impacts_P.png      the enlargements: every impact's window at P (CASE/impacts/impact_NN.csv,
 #                      mpsfem-post impacts) against the time from its peak, one colour a case
-# Usage: study_plots.sh STUDY_DIR PERIOD CASE...   (reads STUDY_DIR/CASE/probes.csv)
+# Usage: [PLOTS=svg] study_plots.sh STUDY_DIR PERIOD CASE...   (reads STUDY_DIR/CASE/probes.csv;
+# PLOTS=svg writes SVG instead of PNG, same names with .svg)
 set -eu
+fmt=${PLOTS:-png}
+case $fmt in png) term="pngcairo" ;; svg) term="svg" ;; *) echo "study_plots: PLOTS=$fmt: png or svg" >&2; exit 2 ;; esac
 dir=$1 period=$2
 shift 2
 out=$dir/plots
-mkdir -p "$out"
+rm -rf "$out" && mkdir -p "$out" # one format at a time: the report shows what is there
 # col FILE NAME: the column number of NAME in FILE's header (0 when absent)
 col() { head -1 "$1" | tr ',' '\n' | awk -v n="$2" '$0 == n { print NR; f = 1; exit } END { if (!f) print 0 }'; }
 plot() { # file title ylabel column-name scale
@@ -28,7 +31,7 @@ plot() { # file title ylabel column-name scale
     done
     [ -n "$cmd" ] || return 0
     gnuplot <<GP
-set terminal pngcairo size 1100,500 font ",10"
+set terminal $term size 1100,500 font ",10"
 set output '$out/$png'
 set datafile separator ','
 set title '$title'
@@ -41,9 +44,9 @@ plot $cmd
 GP
 }
 CASES="$*"
-plot pressure_P.png "pressure at P (still-water line, left wall)" "P (Pa)" P_Pa 1
-plot wave_W.png "wave height at W (x = 0.005 m)" "h (m)" W_m 1
-plot deflection_B.png "deflection at B (y = 0.08 m, left wall; outward positive)" "w (mm)" B_m 1000
+plot pressure_P.$fmt "pressure at P (still-water line, left wall)" "P (Pa)" P_Pa 1
+plot wave_W.$fmt "wave height at W (x = 0.005 m)" "h (m)" W_m 1
+plot deflection_B.$fmt "deflection at B (y = 0.08 m, left wall; outward positive)" "w (mm)" B_m 1000
 # the enlargements of the impacts at P, overlaid
 imp="" lt=0
 for c in $CASES; do
@@ -57,9 +60,9 @@ for c in $CASES; do
 done
 if [ -n "$imp" ]; then
     gnuplot <<GP
-set terminal pngcairo size 900,550 font ",10"
+set terminal $term size 900,550 font ",10"
 set termoption noenhanced
-set output '$out/impacts_P.png'
+set output '$out/impacts_P.$fmt'
 set datafile separator ','
 set title 'impacts at P: every window, aligned on its peak'
 set xlabel 't - t_peak (ms)'
@@ -76,9 +79,9 @@ for c in $CASES; do
         w=${w#wall_}
         if head -1 "$f" | grep -q v_m; then
             gnuplot <<GP
-set terminal pngcairo size 900,400 font ",10"
+set terminal $term size 900,400 font ",10"
 set termoption noenhanced
-set output '$out/wall_${c}_$w.png'
+set output '$out/wall_${c}_$w.$fmt'
 set datafile separator ','
 set title '$c, wall $w at its largest deflection (mm, outward positive)'
 set xlabel 'u (m)'
@@ -90,9 +93,9 @@ splot '$f' every ::1 using 1:2:(1000*\$3) with pm3d notitle
 GP
         else
             gnuplot <<GP
-set terminal pngcairo size 700,500 font ",10"
+set terminal $term size 700,500 font ",10"
 set termoption noenhanced
-set output '$out/wall_${c}_$w.png'
+set output '$out/wall_${c}_$w.$fmt'
 set datafile separator ','
 set title '$c, wall $w at its largest deflection'
 set xlabel 'w (mm, outward positive)'
@@ -116,8 +119,8 @@ for c in $CASES; do
 done
 if [ -n "$prof" ]; then
     gnuplot <<GP
-set terminal pngcairo size 700,600 font ",10"
-set output '$out/deflection_AF.png'
+set terminal $term size 700,600 font ",10"
+set output '$out/deflection_AF.$fmt'
 set termoption noenhanced
 set title 'largest deflection at the sensors A..F (left wall)'
 set xlabel 'max |w| (mm)'

@@ -102,11 +102,12 @@ def main(argv):
         for r in rows[1:]:
             print("| " + " | ".join(r) + " |")
         print()
-    for png, what in (("impacts_P.png", "impacts at P, overlaid"), ("pressure_P.png", "pressure at P"), ("wave_W.png", "wave height at W"),
-                      ("deflection_B.png", "deflection at B"), ("deflection_AF.png", "largest deflection at A-F")):
-        if os.path.exists(os.path.join(sdir, "plots", png)):
-            print("![%s](plots/%s)\n" % (what, png))
-    walls = sorted(f for f in os.listdir(os.path.join(sdir, "plots")) if f.startswith("wall_") and f.endswith(".png")) \
+    for stem, what in (("impacts_P", "impacts at P, overlaid"), ("pressure_P", "pressure at P"), ("wave_W", "wave height at W"),
+                       ("deflection_B", "deflection at B"), ("deflection_AF", "largest deflection at A-F")):
+        for ext in (".png", ".svg"):
+            if os.path.exists(os.path.join(sdir, "plots", stem + ext)):
+                print("![%s](plots/%s)\n" % (what, stem + ext))
+    walls = sorted(f for f in os.listdir(os.path.join(sdir, "plots")) if f.startswith("wall_") and f[-4:] in (".png", ".svg")) \
         if os.path.isdir(os.path.join(sdir, "plots")) else []
     for f in walls:
         print("![%s](plots/%s)\n" % (f[5:-4].replace("_", " "), f))
