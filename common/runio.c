@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <limits.h>
@@ -207,6 +208,8 @@ static mf_status write_structures(hid_t f, const runio_snap *s, mf_err *e)
             st = h5_put_double(g, "velocity", (size_t)t->nnodes, 0, t->velocity, "m/s", e);
         if (!st && t->moment)
             st = h5_put_double(g, "moment", (size_t)t->nnodes, 3, t->moment, "N m/m (m_u, m_v, m_uv)", e);
+        if (!st && t->normal)
+            st = h5_attr_put_double(g, ".", "normal", t->normal, 3, e);
         if (!st)
             st = h5_put_int(g, "elements", (size_t)t->nelem, (size_t)t->nvert, t->elem, "node index", e);
         H5Gclose(g);
@@ -350,6 +353,13 @@ static mf_status read_structure(hid_t grp, const char *name, runio_structdata *t
         st = h5_get_double(g, "deflection", (size_t)t->nnodes, 0, t->deflection, e);
     if (!st)
         st = h5_get_int(g, "elements", (size_t)t->nelem, (size_t)t->nvert, t->elem, e);
+    if (!st && H5Aexists(g, "normal") > 0) { /* optional: written by solvers since the coupling */
+        st = h5_attr_get_double(g, ".", "normal", t->normal, 3, e);
+        double n2 = t->normal[0] * t->normal[0] + t->normal[1] * t->normal[1] + t->normal[2] * t->normal[2];
+        if (!st && !(fabs(n2 - 1) < 1e-9))
+            st = MF_ERR(e, MF_EIO, "structure %s: its normal is not a unit vector", name);
+        t->has_normal = !st;
+    }
     for (size_t i = 0; !st && i < (size_t)t->nelem * (size_t)t->nvert; i++)
         if (t->elem[i] < 0 || t->elem[i] >= t->nnodes)
             st = MF_ERR(e, MF_EIO, "structure %s: element %zu names node %d, outside 0..%d", name, i / (size_t)t->nvert,

@@ -17,7 +17,9 @@
  *                                 the record); attributes index (int, the order of the structures
  *                                 written, from 0), nvert (int: 4 = quads, 2 = beam segments);
  *                                 datasets nodes [Nn][3] double m (current earth-frame node
- *                                 positions), deflection [Nn] double m, elements [Ne][nvert] int
+ *                                 positions), deflection [Nn] double m, elements [Ne][nvert] int,
+ *                                 attribute normal (3 doubles, optional: the outward unit normal
+ *                                 along which w is measured, earth frame)
  *                                 (node indices from 0)
  *   Every particle dataset is in particle-ID order: row i is the particle whose ID is i, whatever
  *   the solver's memory order was.  Every dataset has a "units" attribute.
@@ -60,6 +62,8 @@ typedef struct runio_struct {       /* one elastic structure in a snapshot (opti
     const double *velocity;         /* optional [nnodes] m/s (dataset "velocity") */
     const double *moment;           /* optional [nnodes][3] N m/m: m_u, m_v, m_uv (beams: m_u, 0, 0)
                                      * (dataset "moment") */
+    const double *normal;           /* optional [3]: the outward unit normal now, earth frame, along
+                                     * which w is measured (attribute "normal") */
 } runio_struct;
 
 typedef struct runio_snap {         /* what the solver hands over; nothing is kept */
@@ -92,6 +96,8 @@ typedef struct runio_structdata {
     double *node;                   /* [nnodes][3] m */
     double *deflection;             /* [nnodes] m */
     int *elem;                      /* [nelem][nvert], checked to lie in 0..nnodes-1 */
+    int has_normal;                 /* the snapshot stored the normal below */
+    double normal[3];               /* outward unit normal, earth frame (displacement = w normal) */
 } runio_structdata;
 
 typedef struct runio_snapdata {     /* a snapshot read back; owns its arrays, ID order */

@@ -207,12 +207,24 @@ mf_status post_vtk_structure(const char *path, const runio_structdata *s, double
     vtk_doc doc;
     MF_CHECK(e, doc_open(&doc, path, "UnstructuredGrid", time, e));
     size_t nn = (size_t)s->nnodes, ne = (size_t)s->nelem;
+    /* the deflection as a vector too (w along the outward normal), for ParaView's Warp By
+     * Vector: the points are the deflected positions, so a scale factor k shows (1 + k) w */
+    double *disp = s->has_normal ? malloc(3 * nn * sizeof *disp + 1) : NULL;
+    if (s->has_normal && !disp) {
+        post_file_abandon(&doc.pf);
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    }
+    for (size_t n = 0; disp && n < nn; n++)
+        for (int q = 0; q < 3; q++)
+            disp[3 * n + q] = s->deflection[n] * s->normal[q];
     post_file_printf(&doc.pf,
                      "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n"
-                     "      <PointData Scalars=\"deflection\">\n",
-                     nn, ne);
+                     "      <PointData Scalars=\"deflection\"%s>\n",
+                     nn, ne, disp ? " Vectors=\"displacement\"" : "");
     const char *in = "        ";
     doc_array(&doc, in, (vtk_array){"deflection", "Float64", 1, SRC_GATHER, s->deflection, 8, NULL, nn, 0, 0});
+    if (disp)
+        doc_array(&doc, in, (vtk_array){"displacement", "Float64", 3, SRC_GATHER, disp, 24, NULL, nn, 0, 0});
     post_file_printf(&doc.pf, "      </PointData>\n      <Points>\n");
     doc_array(&doc, in, (vtk_array){"Points", "Float64", 3, SRC_GATHER, s->node, 24, NULL, nn, 0, 0});
     post_file_printf(&doc.pf, "      </Points>\n      <Cells>\n");
@@ -221,8 +233,9 @@ mf_status post_vtk_structure(const char *path, const runio_structdata *s, double
     doc_array(&doc, in,
               (vtk_array){"types", "UInt8", 1, SRC_CONST8, NULL, 0, NULL, ne, s->nvert == 4 ? VTK_QUAD_CELL : VTK_LINE_CELL, 0});
     post_file_printf(&doc.pf, "      </Cells>\n");
-    MF_CHECK(e, doc_finish(&doc, bytes, e));
-    return MF_OK;
+    mf_status st = doc_finish(&doc, bytes, e);
+    free(disp);
+    return st ? mf_err_frame(e, __FILE__, __LINE__, __func__) : MF_OK;
 }
 
 mf_status post_vtk_pvd(const char *path, int n, char *const *files, const double *t, mf_err *e)

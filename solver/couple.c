@@ -632,11 +632,13 @@ mf_status couple_set_state(couple *cp, const double *buf, size_t n, mf_err *e)
 }
 
 void couple_snapshot(const couple *cp, int k, const double R[9], const double d[3], const double a[3], double *xn,
-                     double *wd, double *mom, double *work)
+                     double *wd, double *mom, double *work, double normal[3])
 {
     const cplate *q = &cp->p[k];
     const model_structure *p = q->ms;
     int nn = q->nn;
+    for (int c = 0; c < 3; c++) /* the outward normal normal_sign e_axis, turned with the tank */
+        normal[c] = p->normal_sign * R[3 * c + p->axis];
     for (int n = 0; n < nn; n++) {
         double X[3];
         memcpy(X, &p->node[3 * n], sizeof X);

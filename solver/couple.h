@@ -113,9 +113,10 @@ const char *couple_name(const couple *cp, int k);
 int couple_structure(const couple *cp, int k); /* index of plate k in the model's structures */
 
 /* Snapshot arrays of plate k for the pose (R, d, a): earth-frame node positions xn[nn][3],
- * nodal velocities wd[nn], moments mom[nn][3] (m_u, m_v, m_uv; beams m_u, 0, 0); work[3 nn]. */
+ * nodal velocities wd[nn], moments mom[nn][3] (m_u, m_v, m_uv; beams m_u, 0, 0), the outward
+ * unit normal (earth frame) along which w is measured; work[3 nn]. */
 void couple_snapshot(const couple *cp, int k, const double R[9], const double d[3], const double a[3], double *xn,
-                     double *wd, double *mom, double *work);
+                     double *wd, double *mom, double *work, double normal[3]);
 const model_structure *couple_model_structure(const couple *cp, int k);
 
 /* Checkpoint state: every plate's (y, v, a) and the watch's counters, as doubles. */

@@ -204,17 +204,18 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     /* snapshot arrays per plate: node positions [3], velocity [1], moments [3]; work [3] */
     double *sbuf = malloc((couple_state_len(cp) + 1) * sizeof *sbuf), *sarr = calloc(7 * nmax * (size_t)npl + 3 * nmax + 1, sizeof *sarr);
     runio_struct *rst = calloc((size_t)npl + 1, sizeof *rst);
+    double (*nrm)[3] = calloc((size_t)npl + 1, sizeof *nrm);
     if (!st)
         st = runio_probes_init(&pr, c->dim, c->nprobe, e);
     double *val = calloc((size_t)c->nprobe + 1, sizeof *val), *where = calloc(3 * (size_t)c->nprobe + 3, sizeof *where);
-    if (!st && (!val || !where || !sbuf || !sarr || !rst))
+    if (!st && (!val || !where || !sbuf || !sarr || !rst || !nrm))
         st = MF_ERR(e, MF_ENOMEM, "out of memory");
     for (int k = 0; !st && k < npl; k++) {
         const model_structure *p = couple_model_structure(cp, k);
         double *b = sarr + 7 * nmax * (size_t)k;
         rst[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert, .node = b,
                                 .deflection = couple_nodal_deflection(cp, k), .elem = p->elem, .velocity = b + 3 * nmax,
-                                .moment = b + 4 * nmax};
+                                .moment = b + 4 * nmax, .normal = nrm[k]};
     }
     for (int k = 0; !st && k < c->nprobe; k++) {
         snprintf(pr.name[k], sizeof pr.name[k], "%s", c->probe[k].name);
@@ -273,7 +274,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             motion_pose(&mo, t, R, d);
             for (int k = 0; k < npl; k++) {
                 double *b = sarr + 7 * nmax * (size_t)k;
-                couple_snapshot(cp, k, R, d, mo.a, b, b + 3 * nmax, b + 4 * nmax, sarr + 7 * nmax * (size_t)npl);
+                couple_snapshot(cp, k, R, d, mo.a, b, b + 3 * nmax, b + 4 * nmax, sarr + 7 * nmax * (size_t)npl, nrm[k]);
             }
             st = write_snapshot(o->rundir, snap++, &s, (int)step, t, npl, rst, e);
             next_snap += c->snap_dt;
@@ -406,6 +407,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     free(sbuf);
     free(sarr);
     free(rst);
+    free(nrm);
     couple_free(&cp);
     runio_probes_release(&pr);
     mps_release(&s);
@@ -446,8 +448,8 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     double **wd = calloc((size_t)ns, sizeof *wd), **mo = calloc((size_t)ns, sizeof *mo), *mtmp = NULL;
     runio_struct *rs_st = calloc((size_t)ns, sizeof *rs_st);
     runio_probes pr = {0};
-    double *val = calloc((size_t)c->nprobe + 1, sizeof *val);
-    mf_status st = pl && w && pn && xn && wd && mo && rs_st && val ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
+    double *val = calloc((size_t)c->nprobe + 1, sizeof *val), *nrm0 = calloc(3 * (size_t)ns + 3, sizeof *nrm0);
+    mf_status st = pl && w && pn && xn && wd && mo && rs_st && val && nrm0 ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
     for (int k = 0; !st && k < ns; k++) {
         const model_structure *p = &m->st[k];
         plate_desc d = plate_desc_of(m, p);
@@ -465,9 +467,11 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             st = plate_static(pl[k], NULL, pn[k], e);
             memset(pn[k], 0, (size_t)p->nnodes * sizeof *pn[k]); /* the load is released at t = 0 */
         }
+        for (int c = 0; c < 3; c++)
+            nrm0[3 * k + c] = c == p->axis ? p->normal_sign : 0.0;
         rs_st[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert,
                                   .node = xn[k], .deflection = w[k], .elem = p->elem, .velocity = wd[k],
-                                  .moment = mo[k]};
+                                  .moment = mo[k], .normal = &nrm0[3 * k]};
     }
     int nmax = 0;
     for (int k = 0; k < ns; k++)
@@ -614,6 +618,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             free(mo[k]);
     }
     free(sbuf);
+    free(nrm0);
     free(wd);
     free(mo);
     free(mtmp);

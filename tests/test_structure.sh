@@ -30,6 +30,20 @@ END {
 }' "$TMP/p.csv"
 $BIN/mpsfem-post vtk "$TMP/run" >/dev/null && [ -s "$TMP/run/vtk/structure_wall.pvd" ] && ok "plate mesh written for ParaView" \
     || ko "plate mesh written for ParaView" "no structure_wall.pvd"
+# the deflection as a vector along the wall's outward normal (-x for this wall at x = 0), the
+# mesh's active vectors, so ParaView's Warp By Vector shows the bulge
+/usr/bin/python3 - "$TMP/run/vtk" <<'PY' && ok "plate .vtu: displacement = w times the outward normal, the active vectors" ||
+import sys, glob, vtk
+from vtk.util.numpy_support import vtk_to_numpy as v2n
+r = vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(sorted(glob.glob(sys.argv[1] + "/structure_wall_*.vtu"))[0])
+r.Update()
+pd = r.GetOutput().GetPointData()
+d, w = v2n(pd.GetArray("displacement")), v2n(pd.GetArray("deflection"))
+ok = pd.GetVectors().GetName() == "displacement" and abs(d[:, 0] + w).max() == 0 and abs(d[:, 1:]).max() == 0 and abs(w).max() > 0
+sys.exit(0 if ok else 1)
+PY
+    ko "plate .vtu: displacement = w times the outward normal, the active vectors" "missing or wrong"
 # snapshots carry the plate's velocity and nodal bending moments: at the static start the
 # centre moment across the short side is close to the clamped strip's q a^2 / 24 (b/a = 4.17)
 # and m_u = nu m_v (cylindrical bending); 3 % allows for the finite aspect ratio
