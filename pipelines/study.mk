@@ -10,9 +10,10 @@
 # from its newest checkpoint (mpsfem-solver --resume), finished stages are skipped, a failed
 # stage left no target and is retried.  Variables (command line or environment):
 #   STUDY        name of the study, its folder runs/$(STUDY)            (paper)
-#   STUDY_CASES  case specs from cases/, without .spec                 (the 3-D tank rigid and
-#                                                                       E = 80, 40, 20 MPa; the 2-D
-#                                                                       tank rigid and E = 20 MPa)
+#   MODULI       Young's moduli of the elastic 3-D tanks, MPa          (80 40 20, the paper's)
+#   STUDY_CASES  case specs from cases/, without .spec; tank3d_eN for  (tank3d_rigid, tank3d_eN for
+#                a modulus N without a spec of its own is tank3d_e20    each N of MODULI,
+#                with youngs_modulus = N MPa on both walls             tank2d_rigid, tank2d_e20)
 #   SPACING_3D   particle spacing of the 3-D cases, m                  (0.007, the paper's production)
 #   SPACING_2D   particle spacing of the 2-D cases, m                  (0.004, the shipped one)
 #   END          simulated time, s                                     (10, the paper's)
@@ -29,7 +30,8 @@
 # finished runs from their last checkpoint.
 
 STUDY        ?= paper
-STUDY_CASES  ?= tank3d_rigid tank3d_e80 tank3d_e40 tank3d_e20 tank2d_rigid tank2d_e20
+MODULI       ?= 80 40 20
+STUDY_CASES  ?= tank3d_rigid $(foreach m,$(MODULI),tank3d_e$(m)) tank2d_rigid tank2d_e20
 SPACING_3D   ?= 0.007
 SPACING_2D   ?= 0.004
 END          ?= 10
@@ -63,11 +65,16 @@ $(STUDY_DIR)/%/run.params: FORCE
 	@mkdir -p $(@D)
 	@v="end=$(call study_end,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
 
-# pre: a new model voids the run made from the old one
-$(STUDY_DIR)/%/model.h5: cases/%.spec $(STUDY_DIR)/%/model.params $(BIN)/mpsfem-pre
+# pre: a new model voids the run made from the old one.  A case tank3d_eN without a spec of its
+# own is tank3d_e20 with E = N MPa on both walls.
+study_spec = $(if $(wildcard cases/$(1).spec),cases/$(1).spec,$(if $(filter tank3d_e%,$(1)),cases/tank3d_e20.spec,cases/$(1).spec))
+study_sets = $(if $(wildcard cases/$(1).spec),,$(if $(filter tank3d_e%,$(1)),$(foreach w,left right,--set \
+             structure.$(w).youngs_modulus=$(patsubst tank3d_e%,%,$(1))e6)))
+.SECONDEXPANSION:
+$(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(BIN)/mpsfem-pre
 	@echo "study: preprocessing $* (l0 = $(call study_spacing,$*) m)"
 	@rm -rf $(@D)/run $(@D)/run.done
-	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*)
+	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*)
 
 # solver: fresh, or --resume when the folder holds a checkpoint of this model; the stamp only
 # when the summary says the run ended well

@@ -4,6 +4,7 @@
 #   wave_W.png         wave height at W against time
 #   deflection_B.png   deflection at B against time (the elastic cases)
 #   deflection_AF.png  the largest |deflection| at A..F against the sensor's height (elastic cases)
+#   deflection_AF_t.png the deflection at A..F against time, a panel each (elastic cases)
 #   wall_<case>_<label>.png  each elastic wall at its largest deflection (CASE/wall/*.csv,
 #                      mpsfem-post wall): w along the beam, or a map over the plate
 #   impacts_P.png      the enlargements: every impact's window at P (CASE/impacts/impact_NN.csv,
@@ -47,6 +48,36 @@ CASES="$*"
 plot pressure_P.$fmt "pressure at P (still-water line, left wall)" "P (Pa)" P_Pa 1
 plot wave_W.$fmt "wave height at W (x = 0.005 m)" "h (m)" W_m 1
 plot deflection_B.$fmt "deflection at B (y = 0.08 m, left wall; outward positive)" "w (mm)" B_m 1000
+# deflection at A..F against time, one panel a sensor, the elastic cases on shared axes
+panels=""
+for sname in A B C D E F; do
+    cmd="" sep=""
+    for c in $CASES; do
+        f=$dir/$c/probes.csv
+        k=$(col "$f" "${sname}_m")
+        [ "$k" -gt 0 ] || continue
+        cmd="$cmd$sep'$f' every ::1 using 1:(1000*\$$k) with lines lw 1 title '$c'"
+        sep=", "
+    done
+    [ -n "$cmd" ] && panels="$panels
+set title 'deflection at $sname'
+plot $cmd"
+done
+if [ -n "$panels" ]; then
+    gnuplot <<GP
+set terminal $term size 1100,1300 font ",9"
+set termoption noenhanced
+set output '$out/deflection_AF_t.$fmt'
+set datafile separator ','
+set multiplot layout 6,1
+set xlabel 't (s)'
+set ylabel 'w (mm)'
+set grid
+set key outside right
+$panels
+unset multiplot
+GP
+fi
 # the enlargements of the impacts at P, overlaid
 imp="" lt=0
 for c in $CASES; do

@@ -103,7 +103,8 @@ def main(argv):
             print("| " + " | ".join(r) + " |")
         print()
     for stem, what in (("impacts_P", "impacts at P, overlaid"), ("pressure_P", "pressure at P"), ("wave_W", "wave height at W"),
-                       ("deflection_B", "deflection at B"), ("deflection_AF", "largest deflection at A-F")):
+                       ("deflection_B", "deflection at B"), ("deflection_AF_t", "deflection at A-F"),
+                       ("deflection_AF", "largest deflection at A-F")):
         for ext in (".png", ".svg"):
             if os.path.exists(os.path.join(sdir, "plots", stem + ext)):
                 print("![%s](plots/%s)\n" % (what, stem + ext))

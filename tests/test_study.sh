@@ -19,8 +19,13 @@ for c in tank2d_rigid tank2d_e20; do
 done
 ok "tiny study: every stage's output of both cases"
 n=0
-for p in pressure_P wave_W deflection_B deflection_AF; do [ -s "$R/plots/$p.png" ] && n=$((n + 1)); done
-[ $n -eq 4 ] && ok "tiny study: the four plots exist and are not empty" || ko "tiny study: the four plots" "$n of 4"
+for p in pressure_P wave_W deflection_B deflection_AF deflection_AF_t wall_tank2d_e20_left wall_tank2d_e20_right; do
+    [ -s "$R/plots/$p.png" ] && n=$((n + 1))
+done
+[ $n -eq 7 ] && ok "tiny study: the seven plots exist and are not empty" || ko "tiny study: the seven plots" "$n of 7: $(ls "$R/plots")"
+[ -s "$R/tank2d_e20/wall/wall_left.csv" ] && [ ! -d "$R/tank2d_rigid/wall" ] &&
+    ok "tiny study: the elastic walls at their largest deflection, nothing for the rigid tank" ||
+    ko "tiny study: the elastic walls at their largest deflection" "$(ls "$R"/*/wall 2>&1)"
 grep -q "| tank2d_rigid |" "$R/report.md" && grep -q "| tank2d_e20 |" "$R/report.md" && grep -q "!\[pressure at P\]" "$R/report.md" &&
     ok "tiny study: the report names every case and shows the plots" || ko "tiny study: the report" "$(head -20 "$R/report.md")"
 grep -q "report $R/report.md" "$TMP/ref.log" && ok "tiny study: says where the report is" || ko "tiny study: says where the report is" "$(tail -2 "$TMP/ref.log")"
