@@ -3,6 +3,7 @@
 #include "mps.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -1003,10 +1004,13 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
 {
     const mps_params *p = &s->par;
     memset(stt, 0, sizeof *stt);
+    double t0 = omp_get_wtime(), t1;
+#define PHASE(k) (t1 = omp_get_wtime(), stt->tphase[k] += t1 - t0, t0 = t1)
     if (!s->built || max_disp(s) > p->skin / 2) {
         MF_CHECK(e, rebuild(s, e));
         stt->rebuilt = 1;
     }
+    PHASE(MPS_PHASE_NBR);
     /* 1. explicit part: viscosity and gravity, then move; walls to their pose at t + dt */
     explicit_accel(s);
 #pragma omp parallel for schedule(static)
@@ -1018,19 +1022,24 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
             }
     mps_place_walls(s, mo, t + dt);
     collisions(s, dt);
+    PHASE(MPS_PHASE_EXPLICIT);
     if (max_disp(s) > p->skin / 2) {
         MF_CHECK(e, rebuild(s, e));
         stt->rebuilt = 1;
     }
+    PHASE(MPS_PHASE_NBR);
     int split;
     MF_CHECK(e, split_predict(s, dt, &split, e));
     /* 2. pressure: n*, free surface, PPE (for P - R with the split) */
     density_and_surface(s);
     if (p->shift > 0)
         shift_surface(s);
+    PHASE(MPS_PHASE_DENSITY);
     MF_CHECK(e, assemble(s, dt, e));
+    PHASE(MPS_PHASE_ASSEMBLE);
     stt->nunknown = s->ppe.n;
     stt->ppe_iter = ppe_pcg(&s->ppe, s->rhs, s->sol, p->ppe_tol, p->ppe_maxit, p->precond, &stt->ppe_relres);
+    PHASE(MPS_PHASE_SOLVE);
     if (s->ppe.n > 0 && !(stt->ppe_relres <= p->ppe_fail))
         return MF_ERR(e, MF_ENUM,
                       "pressure solve stopped short: relative residual %.3g after %d iterations (mps.ppe_maxit = %d), "
@@ -1051,5 +1060,7 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
         for (int i = 0; i < s->np; i++)
             s->p[i] += s->split.R[i];
     MF_CHECK(e, guards(s, mo, t + dt, stt, e));
+    PHASE(MPS_PHASE_CORRECT);
+#undef PHASE
     return MF_OK;
 }

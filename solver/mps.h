@@ -60,7 +60,13 @@ typedef struct mps_step_stats {
     int escaped_now;              /* particles that escaped this step */
     int wall_fixed;               /* fluid particles put back on a wall surface this step */
     double vmax, amax;            /* largest fluid speed (m/s) and pressure acceleration (m/s^2) */
+    double tphase[6];             /* wall-clock seconds of the step's phases (MPS_PHASE_*): timing
+                                   * only, never state (not checkpointed, not in any result) */
 } mps_step_stats;
+
+/* The phases of mps_step, for the run's cost breakdown (summary.txt time_*_s). */
+enum { MPS_PHASE_NBR, MPS_PHASE_EXPLICIT, MPS_PHASE_DENSITY, MPS_PHASE_ASSEMBLE, MPS_PHASE_SOLVE, MPS_PHASE_CORRECT,
+       MPS_NPHASE };
 
 /* The hydrostatic split's reference R = a_c rho g ramp(eta(x, z) - M l0 - y) (earth frame, y
  * up): eta is the top of the fluid in columns b wide, smoothed, a_c each column's amplitude

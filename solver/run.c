@@ -34,6 +34,8 @@ typedef struct run_stats {
     long wall_fixed;             /* wall-limit corrections */
     long dt_clamped;             /* adaptive steps taken at time.dt_min below the CFL step */
     double wall0, last_warn, last_warn_ppe, last_warn_dt; /* wall clock of the last warning of each kind */
+    double tphase[MPS_NPHASE];   /* wall-clock seconds per phase of the fluid step, this process */
+    double tcouple, toutput;     /* the structural half of coupled steps; probes, snapshots, checkpoints */
 } run_stats;
 
 /* Repeated warnings of one kind: the first, then at most one line per WARN_EVERY seconds of
@@ -112,6 +114,14 @@ static mf_status write_summary(const char *rundir, const char *status, const run
              rs->wall_fixed, omp_get_max_threads());
     if (extra)
         snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "%s", extra);
+    /* where the wall time of this process went (a resumed run: since the resume) */
+    snprintf(buf + strlen(buf), sizeof buf - strlen(buf),
+             "time_neighbours_s = %.3f\ntime_explicit_s = %.3f\ntime_density_surface_s = %.3f\n"
+             "time_ppe_assembly_s = %.3f\ntime_ppe_solve_s = %.3f\ntime_correction_s = %.3f\n"
+             "time_coupling_s = %.3f\ntime_output_s = %.3f\n",
+             rs->tphase[MPS_PHASE_NBR], rs->tphase[MPS_PHASE_EXPLICIT], rs->tphase[MPS_PHASE_DENSITY],
+             rs->tphase[MPS_PHASE_ASSEMBLE], rs->tphase[MPS_PHASE_SOLVE], rs->tphase[MPS_PHASE_CORRECT], rs->tcouple,
+             rs->toutput);
     return write_text(rundir, "summary.txt", buf, e);
 }
 
@@ -257,6 +267,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     double last_ckpt_wall = now();
     int tty = isatty(2);
     while (!st) {
+        double tw0 = now();
         if (t >= next_out - eps) {
             for (int q = 0; q < c->nprobe; q++) {
                 couple_probe_point(cp, c->probe[q].pos, &where[3 * q]);
@@ -281,16 +292,19 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             while (next_snap <= t + eps)
                 next_snap += c->snap_dt;
         }
+        rs.toutput += now() - tw0;
         if (st || t >= c->t_end - eps)
             break;
         /* the step boundary: outputs for t written, the step from t not taken (ckpt.h) */
         int sig = o->stop ? (int)*o->stop : 0;
         if (ckpt_due(c, step, sig, last_ckpt_step, last_ckpt_wall)) {
+            double tc0 = now();
             st = checkpoint(o, c, x, &s, &pr, cp, sbuf, 0, &rs, &last, t, step, snap, next_out, next_snap, e);
             if (st)
                 break;
             last_ckpt_step = step;
             last_ckpt_wall = now();
+            rs.toutput += last_ckpt_wall - tc0;
         }
         if (sig) {
             st = MF_ERR(e, MF_EINTR, "stopped by %s after step %ld (t = %.6g s); checkpoint %s", signame(sig), step, t,
@@ -315,8 +329,12 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                         cfl, c->dt_min, step + 1, t, rs.dt_clamped, rs.dt_clamped == 1 ? "" : "s", c->dt_min_clamps);
         }
         st = mps_step(&s, &mo, t, dt, &last, e);
+        for (int k = 0; !st && k < MPS_NPHASE; k++)
+            rs.tphase[k] += last.tphase[k];
         if (!st && cp) { /* the structural half: loads at t + dt, plate steps, wall offsets */
+            double tc0 = now();
             st = couple_step(cp, &s, &mo, t + dt, dt, step + 1, last.vmax, e);
+            rs.tcouple += now() - tc0;
             if (st)
                 break;
         }

@@ -7,7 +7,10 @@
  *                      ppe_iter_mean, ppe_iter_max, particles, fluid_particles,
  *                      particle_steps_per_s, fluid_particle_steps_per_s, escaped, warnings,
  *                      ppe_not_converged, neighbour_rebuilds, wall_corrections (fluid particles
- *                      put back on a wall surface by mps.wall_limit), threads
+ *                      put back on a wall surface by mps.wall_limit), threads; coupled runs
+ *                      structure_<label>_wmax_m, _energy_J, _factorizations; the cost breakdown
+ *                      time_{neighbours,explicit,density_surface,ppe_assembly,ppe_solve,
+ *                      correction,coupling,output}_s (wall clock of this process)
  * RUNDIR/ckpt/         checkpoints ckpt_NNNNNNNNN.h5 (solver/ckpt.h); --resume RUNDIR continues
  *                      from the newest valid one
  */
