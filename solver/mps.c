@@ -1,11 +1,12 @@
 /* mps.c - MPS operators and the semi-implicit time step.  See mps.h; equations are those of
  * docs/method.md section 1 (paper eqs. 4-10). */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "mps.h"
 
 #include <math.h>
-#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define LIVE(t) ((t) == PT_FLUID || (t) == PT_WALL)
 
@@ -1000,12 +1001,20 @@ static mf_status guards(mps_sys *s, const motion *mo, double t, mps_step_stats *
     return MF_OK;
 }
 
+/* Wall clock for the phase timings (POSIX, so the OpenMP-less fuzz builds link). */
+static double wtime(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_stats *stt, mf_err *e)
 {
     const mps_params *p = &s->par;
     memset(stt, 0, sizeof *stt);
-    double t0 = omp_get_wtime(), t1;
-#define PHASE(k) (t1 = omp_get_wtime(), stt->tphase[k] += t1 - t0, t0 = t1)
+    double t0 = wtime(), t1;
+#define PHASE(k) (t1 = wtime(), stt->tphase[k] += t1 - t0, t0 = t1)
     if (!s->built || max_disp(s) > p->skin / 2) {
         MF_CHECK(e, rebuild(s, e));
         stt->rebuilt = 1;
