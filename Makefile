@@ -1,6 +1,6 @@
 # mpsfem - top-level build.  `make` builds bin/mpsfem-{pre,solver,post}; `make test` runs the
 # test suite (unit tests also under ASan/UBSan); `make study` runs the paper's study and
-# `make demo` the same pipeline in about 10 minutes (pipelines/study.mk);
+# `make demo` the same pipeline in about 3 minutes (pipelines/study.mk);
 # `make bench` measures speed; `make verify` runs the fluid verification cases.
 # GNU Make only.  Dependencies come from Debian 12 (`make deps` installs what is missing).
 
@@ -88,7 +88,7 @@ test:
 	@$(MAKE) --no-print-directory NODEPS=1 sanitize
 	@sh tests/run.sh
 
-# the study pipeline (pipelines/study.mk) scaled to about 10 minutes on 2 cores: the 2-D tank,
+# the study pipeline (pipelines/study.mk) scaled to about 3 minutes on 2 cores: the 2-D tank,
 # rigid and with E = 20 MPa walls, at l0 = 0.008 m over two roll periods, two runs at once (the
 # E = 20 MPa strip passes 30 % of its span at t = 4.3 s: docs/results.md, "The coupling")
 DEMO_CASES ?= tank2d_rigid tank2d_e20

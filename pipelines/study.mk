@@ -4,7 +4,7 @@
 #
 #   make study                     the paper's study at its production values (days at today's speed)
 #   make -j2 study THREADS=1       two runs side by side, one thread each
-#   make demo                      the same pipeline scaled to about 10 minutes on 2 cores
+#   make demo                      the same pipeline scaled to about 3 minutes on 2 cores
 #
 # Type the same command again after Ctrl-C, a kill or a reboot: every unfinished run resumes
 # from its newest checkpoint (mpsfem-solver --resume), finished stages are skipped, a failed
