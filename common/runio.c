@@ -210,6 +210,8 @@ static mf_status write_structures(hid_t f, const runio_snap *s, mf_err *e)
             st = h5_put_double(g, "moment", (size_t)t->nnodes, 3, t->moment, "N m/m (m_u, m_v, m_uv)", e);
         if (!st && t->normal)
             st = h5_attr_put_double(g, ".", "normal", t->normal, 3, e);
+        if (!st && t->pressure)
+            st = h5_put_double(g, "pressure", (size_t)t->nnodes, 0, t->pressure, "Pa", e);
         if (!st)
             st = h5_put_int(g, "elements", (size_t)t->nelem, (size_t)t->nvert, t->elem, "node index", e);
         H5Gclose(g);
@@ -289,6 +291,7 @@ void runio_snapdata_release(runio_snapdata *d)
     for (int k = 0; k < d->nstruct && d->st; k++) {
         free(d->st[k].node);
         free(d->st[k].deflection);
+        free(d->st[k].pressure);
         free(d->st[k].elem);
     }
     free(d->st);
@@ -353,6 +356,10 @@ static mf_status read_structure(hid_t grp, const char *name, runio_structdata *t
         st = h5_get_double(g, "deflection", (size_t)t->nnodes, 0, t->deflection, e);
     if (!st)
         st = h5_get_int(g, "elements", (size_t)t->nelem, (size_t)t->nvert, t->elem, e);
+    if (!st && H5Lexists(g, "pressure", H5P_DEFAULT) > 0) { /* optional: coupled runs' nodal loads */
+        t->pressure = mf_calloc(e, (size_t)t->nnodes + 1, sizeof *t->pressure, "structure pressure");
+        st = t->pressure ? h5_get_double(g, "pressure", (size_t)t->nnodes, 0, t->pressure, e) : MF_ENOMEM;
+    }
     if (!st && H5Aexists(g, "normal") > 0) { /* optional: written by solvers since the coupling */
         st = h5_attr_get_double(g, ".", "normal", t->normal, 3, e);
         double n2 = t->normal[0] * t->normal[0] + t->normal[1] * t->normal[1] + t->normal[2] * t->normal[2];

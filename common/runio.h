@@ -64,6 +64,8 @@ typedef struct runio_struct {       /* one elastic structure in a snapshot (opti
                                      * (dataset "moment") */
     const double *normal;           /* optional [3]: the outward unit normal now, earth frame, along
                                      * which w is measured (attribute "normal") */
+    const double *pressure;         /* optional [nnodes] Pa: the fluid's load on each node as a
+                                     * pressure (the coupling's kernel mean; dataset "pressure") */
 } runio_struct;
 
 typedef struct runio_snap {         /* what the solver hands over; nothing is kept */
@@ -96,6 +98,7 @@ typedef struct runio_structdata {
     double *node;                   /* [nnodes][3] m */
     double *deflection;             /* [nnodes] m */
     int *elem;                      /* [nelem][nvert], checked to lie in 0..nnodes-1 */
+    double *pressure;               /* [nnodes] Pa, the fluid load at the nodes; NULL when not stored */
     int has_normal;                 /* the snapshot stored the normal below */
     double normal[3];               /* outward unit normal, earth frame (displacement = w normal) */
 } runio_structdata;

@@ -225,6 +225,8 @@ mf_status post_vtk_structure(const char *path, const runio_structdata *s, double
     doc_array(&doc, in, (vtk_array){"deflection", "Float64", 1, SRC_GATHER, s->deflection, 8, NULL, nn, 0, 0});
     if (disp)
         doc_array(&doc, in, (vtk_array){"displacement", "Float64", 3, SRC_GATHER, disp, 24, NULL, nn, 0, 0});
+    if (s->pressure) /* the fluid's load on the nodes (coupled runs) */
+        doc_array(&doc, in, (vtk_array){"pressure", "Float64", 1, SRC_GATHER, s->pressure, 8, NULL, nn, 0, 0});
     post_file_printf(&doc.pf, "      </PointData>\n      <Points>\n");
     doc_array(&doc, in, (vtk_array){"Points", "Float64", 3, SRC_GATHER, s->node, 24, NULL, nn, 0, 0});
     post_file_printf(&doc.pf, "      </Points>\n      <Cells>\n");

@@ -225,7 +225,8 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         double *b = sarr + 7 * nmax * (size_t)k;
         rst[k] = (runio_struct){.name = p->name, .nnodes = p->nnodes, .nelem = p->nelem, .nvert = p->nvert, .node = b,
                                 .deflection = couple_nodal_deflection(cp, k), .elem = p->elem, .velocity = b + 3 * nmax,
-                                .moment = b + 4 * nmax, .normal = nrm[k]};
+                                .moment = b + 4 * nmax, .normal = nrm[k],
+                                .pressure = couple_nodal_pressure(cp, k)};
     }
     for (int k = 0; !st && k < c->nprobe; k++) {
         snprintf(pr.name[k], sizeof pr.name[k], "%s", c->probe[k].name);

@@ -121,3 +121,16 @@ $S "$TMP/fs.h5" -o "$TMP/ahalf" -q -t 1 $A --set time.end=0.02 2>/dev/null &&
     $S --resume "$TMP/ahalf" -q -t 1 --set time.end=0.04 2>"$TMP/ahalf.err" &&
     same "adaptive coupled: stopped and resumed = uninterrupted" "$TMP/aref" "$TMP/ahalf" ||
     ko "adaptive coupled: stopped and resumed" "$(cat "$TMP/ahalf.err")"
+
+# the snapshots carry the fluid's load on every node (the coupling's kernel means), also in the
+# ParaView mesh: at the end of the run from rest, the nodes below the water read about rho g (h - y)
+/usr/bin/python3 - "$TMP/ref/snap" <<'PY' && ok "snapshots: the nodal fluid load, near rho g (h - y) below the water" ||
+import sys, glob, h5py
+f = sorted(glob.glob(sys.argv[1] + "/snap_*.h5"))[-1]
+g = h5py.File(f, "r")["structures/right"]
+p, y = g["pressure"][:], g["nodes"][:, 1]
+ref = 998 * 9.81 * (0.15 - y)
+mid = (y > 0.02) & (y < 0.12)
+sys.exit(0 if mid.any() and abs(p[mid] / ref[mid] - 1).max() < 0.5 else 1)
+PY
+    ko "snapshots: the nodal fluid load, near rho g (h - y) below the water" "missing or far off"
