@@ -22,6 +22,7 @@
 #   CKPT_SECONDS wall-clock seconds between checkpoints                (120)
 #   CKPT_STEPS   steps between checkpoints                             (the case's)
 #   STUDY_ROOT   folder of the studies                                 (runs)
+#   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
@@ -39,6 +40,7 @@ THREADS      ?= 2
 CKPT_SECONDS ?= 120
 CKPT_STEPS   ?=
 STUDY_ROOT   ?= runs
+CASES_DIR    ?= cases
 PERIOD       ?= 1.6312
 PLOTS        ?= png
 VTK_FROM     ?=
@@ -67,8 +69,8 @@ $(STUDY_DIR)/%/run.params: FORCE
 
 # pre: a new model voids the run made from the old one.  A case tank3d_eN without a spec of its
 # own is tank3d_e20 with E = N MPa on both walls.
-study_spec = $(if $(wildcard cases/$(1).spec),cases/$(1).spec,$(if $(filter tank3d_e%,$(1)),cases/tank3d_e20.spec,cases/$(1).spec))
-study_sets = $(if $(wildcard cases/$(1).spec),,$(if $(filter tank3d_e%,$(1)),$(foreach w,left right,--set \
+study_spec = $(if $(wildcard $(CASES_DIR)/$(1).spec),$(CASES_DIR)/$(1).spec,$(if $(filter tank3d_e%,$(1)),$(CASES_DIR)/tank3d_e20.spec,$(CASES_DIR)/$(1).spec))
+study_sets = $(if $(wildcard $(CASES_DIR)/$(1).spec),,$(if $(filter tank3d_e%,$(1)),$(foreach w,left right,--set \
              structure.$(w).youngs_modulus=$(patsubst tank3d_e%,%,$(1))e6)))
 .SECONDEXPANSION:
 $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(BIN)/mpsfem-pre
@@ -76,31 +78,41 @@ $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(B
 	@rm -rf $(@D)/run $(@D)/run.done
 	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*)
 
-# solver: fresh, or --resume when the folder holds a checkpoint of this model; the stamp only
-# when the summary says the run ended well
+# solver: fresh, or --resume when the folder holds a checkpoint of this model.  The stamp when
+# the run ended well, or when it stopped on a numerical failure (exit 1: deterministic, a retry
+# would stop there again; its summary says why, and the report shows the case as stopped, with
+# what it computed up to there); any other failure (a signal, I/O) leaves no stamp and the next
+# call resumes it.
 $(STUDY_DIR)/%/run.done: $(STUDY_DIR)/%/model.h5 $(STUDY_DIR)/%/run.params $(BIN)/mpsfem-solver
 	$(Q)d=$(@D)/run; set -- --threads $(THREADS) --set time.end=$(call study_end,$*) \
 	    --set time.checkpoint_seconds=$(CKPT_SECONDS) $(if $(CKPT_STEPS),--set time.checkpoint_steps=$(CKPT_STEPS)); \
 	if ls $$d/ckpt/ckpt_*.h5 >/dev/null 2>&1 && [ -f $$d/spec.txt ]; then \
 	    echo "study: resuming $* from its last checkpoint"; $(BIN)/mpsfem-solver --resume $$d "$$@"; \
-	else echo "study: running $* to t = $(call study_end,$*) s"; $(BIN)/mpsfem-solver $< -o $$d "$$@"; fi && \
-	grep -q '^status = ok$$' $$d/summary.txt && touch $@
+	else echo "study: running $* to t = $(call study_end,$*) s"; $(BIN)/mpsfem-solver $< -o $$d "$$@"; fi; rc=$$?; \
+	if [ $$rc -eq 0 ] && grep -q '^status = ok$$' $$d/summary.txt; then touch $@; \
+	elif [ $$rc -eq 1 ] && grep -q '^status = failed$$' $$d/summary.txt; then \
+	    echo "study: $* stopped on a numerical failure; kept as it is (see its summary and the report)"; touch $@; \
+	else exit 1; fi
 
 # post, per case
 $(STUDY_DIR)/%/probes.csv: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
 	$(Q)$(BIN)/mpsfem-post probes $(@D)/run -o $@.tmp >/dev/null && mv $@.tmp $@
 $(STUDY_DIR)/%/cycles.txt: $(STUDY_DIR)/%/run.done scripts/cycle_stats.py
 	$(Q)/usr/bin/python3 scripts/cycle_stats.py $(@D)/run $(PERIOD) > $@.tmp && mv $@.tmp $@
-# the impacts at P (mpsfem-post impacts: peaks per roll cycle, their windows)
-$(STUDY_DIR)/%/impacts.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
-	$(Q)$(BIN)/mpsfem-post impacts $(@D)/run --period $(PERIOD) -o $(@D)/impacts >/dev/null && touch $@
+# the impacts at P (mpsfem-post impacts: peaks per roll cycle, their windows; none without a
+# pressure probe)
+$(STUDY_DIR)/%/impacts.done: $(STUDY_DIR)/%/probes.csv $(BIN)/mpsfem-post
+	$(Q)rm -rf $(@D)/impacts && { ! head -1 $< | grep -q '_Pa' || \
+	    $(BIN)/mpsfem-post impacts $(@D)/run --period $(PERIOD) -o $(@D)/impacts >/dev/null; } && touch $@
 # each elastic wall at its largest deflection (mpsfem-post wall; nothing for a rigid tank)
 $(STUDY_DIR)/%/wall.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
-	$(Q)rm -rf $(@D)/wall && { ! grep -q '^structure_' $(@D)/run/summary.txt || \
+	$(Q)rm -rf $(@D)/wall && { ! grep -q '^structure_' $(@D)/run/summary.txt || ! ls $(@D)/run/snap/snap_*.h5 >/dev/null 2>&1 || \
 	    $(BIN)/mpsfem-post wall $(@D)/run -o $(@D)/wall >/dev/null; } && touch $@
+# ParaView files of the snapshots (none when the case writes no snapshot)
 $(STUDY_DIR)/%/vtk.done: $(STUDY_DIR)/%/run.done $(BIN)/mpsfem-post
-	$(Q)rm -rf $(@D)/vtk && $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk $(if $(VTK_FROM),--from $(VTK_FROM)) \
-	    $(if $(VTK_TO),--to $(VTK_TO)) $(if $(VTK_EVERY),--every $(VTK_EVERY)) >/dev/null && touch $@
+	$(Q)rm -rf $(@D)/vtk && { ! ls $(@D)/run/snap/snap_*.h5 >/dev/null 2>&1 || \
+	    $(BIN)/mpsfem-post vtk $(@D)/run -o $(@D)/vtk $(if $(VTK_FROM),--from $(VTK_FROM)) \
+	    $(if $(VTK_TO),--to $(VTK_TO)) $(if $(VTK_EVERY),--every $(VTK_EVERY)) >/dev/null; } && touch $@
 
 # the study's plots and report, from every case's outputs
 $(STUDY_DIR)/plots.params: FORCE

@@ -61,6 +61,7 @@ def main(argv):
           "PPE it (mean) | wall-limit corrections | escaped | largest deflection (mm) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     info = {}
+    stopped = []
     for c in cases:
         s = kv(os.path.join(sdir, c, "run", "summary.txt"))
         sp = os.path.join(sdir, c, "run", "spec.txt")
@@ -71,6 +72,8 @@ def main(argv):
         wm = ", ".join("%s %.3g" % (k[len("structure_"):-len("_wmax_m")], 1e3 * float(v))
                        for k, v in s.items() if k.startswith("structure_") and k.endswith("_wmax_m")) or "-"
         dt = s.get("dt_min_s", "?") if s.get("dt_min_s") == s.get("dt_max_s") else "%s..%s" % (s.get("dt_min_s"), s.get("dt_max_s"))
+        if s.get("status") == "failed":
+            stopped.append((c, s.get("t_end_s", "?"), s.get("error", "(no message)")))
         print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             c, dim, l0, Es, s.get("t_end_s", "?"), s.get("steps", "?"), dt, s.get("wall_s", "?"),
             s.get("particle_steps_per_s", "?"), s.get("ppe_iter_mean", "?"), s.get("wall_corrections", "?"),
@@ -78,6 +81,8 @@ def main(argv):
         names, rows = cycles(os.path.join(sdir, c, "cycles.txt"))
         info[c] = (dim, E, names, rows)
     print()
+    for c, t, why in stopped:
+        print("**%s stopped at t = %s s**: %s\n" % (c, t, why))
     for c in cases:
         dim, E, names, rows = info[c]
         if not rows:

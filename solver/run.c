@@ -402,6 +402,13 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\nstructure_%s_factorizations = %d\n",
                  couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k), couple_name(cp, k),
                  couple_nfactor(cp, k));
+    if (st && st != MF_EINTR) { /* why the run stopped, one line (newlines folded) */
+        size_t n = strlen(extra);
+        snprintf(extra + n, sizeof extra - n, "error = %s\n", e->msg);
+        for (char *c = extra + n; *c && c[1]; c++)
+            if (*c == '\n')
+                *c = ' ';
+    }
     if (!st2)
         st2 = write_summary(o->rundir, st == MF_EINTR ? "interrupted" : st ? "failed" : "ok", &rs, t, s.np, m->nfluid,
                             s.nescaped, extra, &e2);

@@ -10,7 +10,8 @@
  *                      put back on a wall surface by mps.wall_limit), threads; coupled runs
  *                      structure_<label>_wmax_m, _energy_J, _factorizations; the cost breakdown
  *                      time_{neighbours,explicit,density_surface,ppe_assembly,ppe_solve,
- *                      correction,coupling,output}_s (wall clock of this process)
+ *                      correction,coupling,output}_s (wall clock of this process); a failed run
+ *                      also error (the message it stopped with, one line)
  * RUNDIR/ckpt/         checkpoints ckpt_NNNNNNNNN.h5 (solver/ckpt.h); --resume RUNDIR continues
  *                      from the newest valid one
  */

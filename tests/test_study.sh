@@ -56,3 +56,16 @@ done
 study "$TMP/k" >"$TMP/k3.log" 2>&1
 grep -q "running\|resuming\|preprocessing" "$TMP/k3.log" && ko "tiny study: a finished study is not run again" "$(cat "$TMP/k3.log")" ||
     ok "tiny study: a finished study is not run again"
+
+# a case that stops on a numerical failure (a light wall with the wall particles' own pressures:
+# the coupling goes unstable) is kept as it stopped: post-processed, shown as stopped in the
+# report with the solver's reason, and not run again by the next call (it would stop there again)
+mkdir -p "$TMP/cases"
+sed -e 's/^density = 50000 .*/density = 1800/' -e 's/^load_source = .*/load_source = wall/' cases/fsi_static2d.spec > "$TMP/cases/light.spec"
+STUDY=bad STUDY_CASES=light END=0.05 make --no-print-directory study STUDY_ROOT="$TMP/b" CASES_DIR="$TMP/cases" >"$TMP/b.log" 2>&1 &&
+    grep -q "light stopped on a numerical failure" "$TMP/b.log" && grep -q "^\*\*light stopped at t = .*unstable" "$TMP/b/bad/report.md" &&
+    ok "a numerically failed case: kept, post-processed, reported as stopped with its reason" ||
+    ko "a numerically failed case: kept, post-processed, reported as stopped with its reason" "$(tail -5 "$TMP/b.log")"
+STUDY=bad STUDY_CASES=light END=0.05 make --no-print-directory study STUDY_ROOT="$TMP/b" CASES_DIR="$TMP/cases" >"$TMP/b2.log" 2>&1 &&
+    ! grep -q "running\|resuming" "$TMP/b2.log" && ok "a numerically failed case is not run again" ||
+    ko "a numerically failed case is not run again" "$(cat "$TMP/b2.log")"
