@@ -20,16 +20,21 @@ out=$dir/plots
 rm -rf "$out" && mkdir -p "$out" # one format at a time: the report shows what is there
 # col FILE NAME: the column number of NAME in FILE's header (0 when absent)
 col() { head -1 "$1" | tr ',' '\n' | awk -v n="$2" '$0 == n { print NR; f = 1; exit } END { if (!f) print 0 }'; }
-plot() { # file title ylabel column-name scale
-    png=$1 title=$2 ylab=$3 name=$4 scale=$5
-    cmd="" sep=""
+# series NAME SCALE: the gnuplot plot arguments of column NAME (times SCALE) of every case that has it
+series() {
+    out_s="" sep=""
     for c in $CASES; do
         f=$dir/$c/probes.csv
-        k=$(col "$f" "$name")
+        k=$(col "$f" "$1")
         [ "$k" -gt 0 ] || continue
-        cmd="$cmd$sep'$f' every ::1 using 1:(\$$k*$scale) with lines lw 1 title '$c'"
+        out_s="$out_s$sep'$f' every ::1 using 1:(\$$k*$2) with lines lw 1 title '$c'"
         sep=", "
     done
+    echo "$out_s"
+}
+plot() { # file title ylabel column-name scale
+    png=$1 title=$2 ylab=$3 name=$4 scale=$5
+    cmd=$(series "$name" "$scale")
     [ -n "$cmd" ] || return 0
     gnuplot <<GP
 set terminal $term size 1100,500 font ",10"
@@ -51,14 +56,7 @@ plot deflection_B.$fmt "deflection at B (y = 0.08 m, left wall; outward positive
 # deflection at A..F against time, one panel a sensor, the elastic cases on shared axes
 panels=""
 for sname in A B C D E F; do
-    cmd="" sep=""
-    for c in $CASES; do
-        f=$dir/$c/probes.csv
-        k=$(col "$f" "${sname}_m")
-        [ "$k" -gt 0 ] || continue
-        cmd="$cmd$sep'$f' every ::1 using 1:(1000*\$$k) with lines lw 1 title '$c'"
-        sep=", "
-    done
+    cmd=$(series "${sname}_m" 1000)
     [ -n "$cmd" ] && panels="$panels
 set title 'deflection at $sname'
 plot $cmd"

@@ -411,12 +411,18 @@ static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *m
     return sw > 0 ? swp / sw : 0;
 }
 
-void couple_loads(couple *cp, int k, const mps_sys *s, const motion *mo, double t, double *fnode, double *pnode,
+/* cp->slot from s->id: where each model particle sits now (the fluid re-sorts them). */
+static void map_slots(couple *cp, const mps_sys *s)
+{
+    for (int i = 0; i < s->np; i++)
+        cp->slot[s->id[i]] = i;
+}
+
+/* couple_loads on a current slot map. */
+static void loads(couple *cp, int k, const mps_sys *s, const motion *mo, double t, double *fnode, double *pnode,
                   double *pmean)
 {
     cplate *q = &cp->p[k];
-    for (int i = 0; i < s->np; i++)
-        cp->slot[s->id[i]] = i;
     /* the pressure of every stencil particle once (by model id), then the kernel means */
     accel_field af;
     if (q->source == SRC_FLUID)
@@ -438,6 +444,13 @@ void couple_loads(couple *cp, int k, const mps_sys *s, const motion *mo, double 
         else
             fnode[n] = q->area * pn, pnode[n] = 0;
     }
+}
+
+void couple_loads(couple *cp, int k, const mps_sys *s, const motion *mo, double t, double *fnode, double *pnode,
+                  double *pmean)
+{
+    map_slots(cp, s);
+    loads(cp, k, s, mo, t, fnode, pnode, pmean);
 }
 
 /* The fluid's top above the face of plate q on one side (tank frame, at rest): the highest
@@ -482,9 +495,10 @@ mf_status couple_static(couple *cp, const mps_sys *s, mf_err *e)
 mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_new, double dt, long step, double vfluid,
                       mf_err *e)
 {
+    map_slots(cp, s); /* once a step, for every plate */
     for (int k = 0; k < cp->nplate; k++) {
         cplate *q = &cp->p[k];
-        couple_loads(cp, k, s, mo, t_new, q->fn, q->pn, q->pm);
+        loads(cp, k, s, mo, t_new, q->fn, q->pn, q->pm);
         mf_status st = plate_set_dt(q->pl, dt, e); /* an adaptive step: Keff refactored when dt changes */
         if (!st)
             st = plate_step(q->pl, q->fn, q->pn, e);

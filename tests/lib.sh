@@ -24,8 +24,9 @@ differ() {
 same() { # name dirA dirB
     why=$(differ "$2" "$3") && ko "$1" "$why" || ok "$1"
 }
-# equilibrium name static.csv run.csv t0 t1 tol: the mean of every displacement probe of
-# run.csv (mpsfem-post probes) over t0 <= t <= t1 against its value in static.csv's first row
+# equilibrium name static.csv run.csv t0 t1 tol: the mean of every probe in metres (the
+# displacement probes; a wave probe would be compared too, so the cases that use this have none)
+# of run.csv (mpsfem-post probes) over t0 <= t <= t1 against its value in static.csv's first row
 # (a run of the same case with initial = static and end = 0); PASS when every one is within tol
 # (relative), each printed as a "# " line
 equilibrium() {

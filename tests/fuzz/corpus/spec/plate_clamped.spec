@@ -1,6 +1,6 @@
 # A clamped plate alone (no fluid): the tank's 0.5 m x 0.12 m lateral wall, 4 mm thick,
 # E = 40 MPa, nu = 0.3, under a uniform pressure of 100 Pa.  Static centre deflection
-# w = alpha q a^4 / D with alpha = 0.002611 at b/a = 4.17 (../shared/refdata/clamped_plate.csv):
+# w = alpha q a^4 / D with alpha = 0.002611 at b/a = 4.17 (tests/data/clamped_plate.csv):
 # D = 40e6 * 0.004^3 / (12 * 0.91) = 0.2344 N m, w = 0.002611 * 100 * 0.12^4 / D = 0.2309 mm.
 # initial = static starts the run from that deflection and removes the load: free vibration at
 # the first frequency lambda^2 / a^2 sqrt(D / (rho t)), lambda^2 = 22.761 (about 44.8 Hz dry).

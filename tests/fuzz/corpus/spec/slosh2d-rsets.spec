@@ -1,7 +1,7 @@
 # Small-amplitude sloshing (2-D): the paper's tank (L = 0.9 m, still-water depth 0.093 m) is
 # rocked by a smooth 1 deg roll pulse over 0.6 s (slosh2d_pulse.csv) and then held still, so
 # the free surface oscillates in its first mode.  Linear theory: omega^2 = g k tanh(k h),
-# k = pi / L, gives T1 = 1.9171 s (../shared/refdata/sloshing_periods.csv).  A coarse spacing
+# k = pi / L, gives T1 = 1.9171 s (tests/data/sloshing_periods.csv).  A coarse spacing
 # (10 layers of water) keeps it a test that runs in seconds.
 [case]
 name = slosh2d

@@ -1,5 +1,5 @@
 # Rigid 3-D tank under forced roll (the paper's reference case).
-# The paper's 3-D tank (Chen, Zhang & Wan 2019, J. Ship Research; ../shared/method.md section 4):
+# The paper's 3-D tank (Chen, Zhang & Wan 2019, J. Ship Research; docs/method.md section 4):
 # 0.9 m x 0.508 m x 0.12 m, water depth 0.093 m, forced roll of 4 deg about the floor centre at
 # T = 1.6312 s = 0.85 T1 with a tanh ramp over the first period.  Table 1 of the paper gives
 # rho, nu, g, dt = 1e-4 s and l0 = 0.007 m (production); 0.01 and 0.005 m for convergence.

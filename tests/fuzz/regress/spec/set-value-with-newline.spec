@@ -1,6 +1,6 @@
 # Dam break (2-D) in the geometry of Martin & Moyce (1952), Phil. Trans. R. Soc. A 244: a water
 # column of width a = 2.25 in = 0.05715 m and height 2a collapses onto a dry floor.  The surge
-# front x(t) is compared with ../shared/refdata/martin_moyce_1952.csv (Table 2: Z = x / a against
+# front x(t) is compared with tests/data/martin_moyce_1952.csv (Table 2: Z = x / a against
 # T = t sqrt(2 g / a)), over the table's range Z <= 4.11 (x <= 0.235 m).
 [case]
 name = dambreak2d
