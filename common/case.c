@@ -290,6 +290,8 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->dt = real(s, tm, "dt");
     c->adaptive = (int)real(s, tm, "adaptive");
     c->cfl = real(s, tm, "cfl");
+    c->cfl_accel = real(s, tm, "cfl_accel");
+    c->cfl_pressure = real(s, tm, "cfl_pressure");
     c->dt_min = real(s, tm, "dt_min");
     c->dt_max = real(s, tm, "dt_max");
     c->out_dt = real(s, tm, "output_interval");
@@ -305,6 +307,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->re_n = real(s, mp, "re_number");
     c->re_lap = real(s, mp, "re_laplacian");
     c->gamma = real(s, mp, "gamma");
+    c->gamma_time = real(s, mp, "gamma_time");
     c->surf_thr = real(s, mp, "surface_threshold");
     c->surf_beta = real(s, mp, "surface_beta");
     c->grad = (int)real(s, mp, "gradient");

@@ -67,9 +67,12 @@ typedef struct mf_case {
     int nprobe;
     case_probe *probe;
     double t_end, dt, cfl, dt_min, dt_max, out_dt, snap_dt, ckpt_seconds;
+    double cfl_pressure;      /* adaptive: dt <= this l0 sqrt(rho / P_max); 0: off */
+    double cfl_accel;         /* adaptive: Courant number on the pressure acceleration; 0: gravity only */
     int adaptive, ckpt_steps, ckpt_keep;
     int dt_min_clamps;              /* adaptive steps allowed at dt_min below the CFL step */
     double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, shift, ppe_tol;
+    double gamma_time;        /* s: gamma = min(1, dt / gamma_time) when > 0 */
     int grad, ppe_maxit, precond, clamp_neg, wall_limit, escape_limit;
     double hydro_split;
     double split_col, split_q_off, split_q_full; /* l0, -, - */

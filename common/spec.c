@@ -131,6 +131,15 @@ static const spec_keydef KEYS[] = {
  {"time", "adaptive", SPEC_BOOL, "-", 0, 1, "no", NULL, SPEC_RUNTIME,
   "CFL-adaptive time step within [dt_min, dt_max]"},
  {"time", "cfl", SPEC_REAL, "-", 1e-3, 1, "0.2", NULL, SPEC_RUNTIME, "Courant number on the largest velocity (adaptive)"},
+ {"time", "cfl_accel", SPEC_REAL, "-", 0, 1, "0.2", NULL, SPEC_RUNTIME,
+  "adaptive: dt <= cfl_accel sqrt(l0 / (a + g)) with a the largest pressure acceleration of the last step; 0: on "
+  "gravity alone (cfl_accel is then time.cfl).  The pressure acceleration of a projection is the impulse that "
+  "stopped the flow divided by the step, so during an impact this limit shrinks the step in proportion to itself"},
+ {"time", "cfl_pressure", SPEC_REAL, "-", 0, 10, "0", NULL, SPEC_RUNTIME,
+  "adaptive: dt <= cfl_pressure l0 sqrt(rho / P) with P the largest pressure the gradient model acted with in the "
+  "last step (P - R with the hydrostatic split): the sum-form gradient's zeroth-order term makes the packing a "
+  "lattice of springs whose stiffness grows with P, integrated explicitly; the 2-D column at rest (P = 1.5 kPa, "
+  "l0 = 5 mm) holds at dt = 1e-3 s and fails at 2e-3 s (docs/results.md).  0: off"},
  {"time", "dt_min", SPEC_REAL, "s", 1e-9, 1, "1e-6", NULL, SPEC_RUNTIME,
   "smallest adaptive step; a CFL step below it is taken at dt_min only as time.dt_min_clamps allows"},
  {"time", "dt_min_clamps", SPEC_INT, "-", 0, 1e9, "0", NULL, SPEC_RUNTIME,
@@ -150,6 +159,11 @@ static const spec_keydef KEYS[] = {
   "kernel radius for number density, gradient, divergence and free surface"},
  {"mps", "re_laplacian", SPEC_REAL, "l0", 1.0, 6, "4.0", NULL, 0, "kernel radius for the Laplacian"},
  {"mps", "gamma", SPEC_REAL, "-", 0, 1, "0.01", NULL, 0, "weight of the number-density term in the PPE source (eq. 8)"},
+ {"mps", "gamma_time", SPEC_REAL, "s", 0, 10, "0", NULL, 0,
+  "relaxation time tau of the number-density error: each step uses gamma = min(1, dt / tau) in eq. 8 instead of "
+  "mps.gamma, so the error decays at the same rate 1/tau whatever the step (a fixed gamma relaxes it at gamma / dt: "
+  "ten times slower at a ten times larger step, and the fluid clumps).  The paper's gamma = 0.01 at dt = 1e-4 s is "
+  "tau = 0.01 s.  0: gamma fixed at mps.gamma"},
  {"mps", "surface_threshold", SPEC_REAL, "-", 0, 10, "0.9", NULL, 0,
   "free surface when |F| > threshold |F|0 (eqs. 9-10)"},
  {"mps", "surface_beta", SPEC_REAL, "-", 0, 1, "0.97", NULL, 0,

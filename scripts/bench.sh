@@ -1,31 +1,118 @@
 #!/bin/sh
-# bench.sh - `make bench`: speed of the solver on fixed scenes, medians of repeated runs on
-# this machine.  Timings on a shared machine are noisy: compare ratios within one run.
-#   plate:  the 600-element tank wall alone, 2000 Newmark steps (structure-only scene)
-#   fluid:  the 2-D hydrostatic column (1712 particles), 200 steps, 1 and 2 threads
-#   tank3d: the paper's rigid 3-D tank at l0 = 0.01 m (70,280 particles), 50 steps, 2 threads
+# bench.sh - `make bench`: speed against error on a matrix of scenes and settings.
+# Writes OUT/results.csv (one row a run), OUT/report.md and OUT/*.png (scripts/bench_report.py).
+#   QUICK=1      the short matrix (a few minutes on 2 cores); OUT defaults to bench/quick
+#   OUT=DIR      where to write (default bench, or bench/quick with QUICK=1)
+#   THREADS=N    threads of the timed runs (default 2); REPS=N repeats of the short speed rows
+#                (median, default 3)
+# Scenes: the plate alone; the 2-D hydrostatic column (1 and 2 threads); the rigid 2-D tank
+# under roll (the shipped scheme at dt = 1e-4 s against the large-step scheme, fixed and
+# adaptive, over spacings and with and without the start ramp); the rigid 3-D tank; a coupled
+# tank.  Errors of the tank runs are against a small-dt reference of the same spacing
+# (scripts/probe_error.py: wave height at W, 10 ms window means and per-period peaks of P).
+# Timings on a shared machine are noisy: compare ratios within one run.
 set -eu
 cd "$(dirname "$0")/.."
-B=bin; T=$(mktemp -d /tmp/mpsfem-bench.XXXXXX); trap 'rm -rf "$T"' EXIT
-REPS=${REPS:-3}
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+B=bin PY=/usr/bin/python3
+QUICK=${QUICK:-0}
+if [ "$QUICK" = 1 ]; then OUT=${OUT:-bench/quick}; else OUT=${OUT:-bench}; fi
+THREADS=${THREADS:-2} REPS=${REPS:-3}
+T=$(mktemp -d /tmp/mpsfem-bench.XXXXXX); trap 'rm -rf "$T"' EXIT
+mkdir -p "$OUT"
+CSV=$OUT/results.csv
+PERIOD=1.6312
+# the large-step scheme (docs/method.md section 1.6): gamma from the relaxation time, shifting
+LS="--set mps.gamma_time=0.005 --set mps.shifting=0.02"
+ADAPT="--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.dt_max=2e-3"
+
+echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,reps" >"$CSV"
+
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
-bench() { # name model threads sets...
-    name=$1 model=$2 thr=$3; shift 3
-    for r in $(seq "$REPS"); do
-        rm -rf "$T/run"
-        $B/mpsfem-solver "$model" -o "$T/run" --threads "$thr" --quiet "$@"
-        echo "$(key "$T/run" wall_s) $(key "$T/run" steps) $(key "$T/run" particle_steps_per_s) $(key "$T/run" ppe_iter_mean)"
-    done >"$T/$name.txt"
-    w=$(cut -d' ' -f1 "$T/$name.txt" | median); s=$(head -1 "$T/$name.txt" | cut -d' ' -f2)
-    ps=$(cut -d' ' -f3 "$T/$name.txt" | median); it=$(head -1 "$T/$name.txt" | cut -d' ' -f4)
-    printf '%-28s threads %d  steps %6s  wall %8.3f s (median of %d)  %8.1f ms/step  %10.4g particle-steps/s  PPE %s it\n' \
-        "$name" "$thr" "$s" "$w" "$REPS" "$(echo "$w $s" | awk '{ print 1000 * $1 / $2 }')" "$ps" "$it"
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+# model NAME SPEC pre-sets...: preprocess once
+model() { n=$1 spec=$2; shift 2; $B/mpsfem-pre "$spec" -o "$T/$n.h5" -q "$@"; }
+# run NAME SCENE DIM L0 SCHEME DTMODE RAMP THREADS REPS MODEL solver-sets...: solve (REPS times,
+# the median wall time), append a row (errors filled in later by err)
+run() {
+    name=$1 scene=$2 dim=$3 l0=$4 scheme=$5 dtm=$6 ramp=$7 thr=$8 reps=$9; shift 9
+    mdl=$1; shift
+    printf 'bench: %-34s ' "$name" >&2
+    : >"$T/walls"
+    for r in $(seq "$reps"); do
+        rm -rf "$T/r_$name"
+        $B/mpsfem-solver "$T/$mdl.h5" -o "$T/r_$name" --threads "$thr" --quiet "$@" 2>"$T/err" || true
+        [ -f "$T/r_$name/summary.txt" ] || { echo "no summary: $(cat "$T/err")" >&2; return 0; }
+        key "$T/r_$name" wall_s >>"$T/walls"
+    done
+    d=$T/r_$name w=$(median <"$T/walls")
+    row="$name,$scene,$dim,$l0,$scheme,$dtm,$ramp,$thr,$(key "$d" t_end_s),$(key "$d" status),$w"
+    for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do row="$row,$(key "$d" $k)"; done
+    row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", w > 0 ? n * s / w : 0 }')"
+    for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
+        time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
+        row="$row,$(key "$d" $k)"
+    done
+    echo "$row,,,,,$reps" >>"$CSV"
+    echo "$(key "$d" status)  $w s  $(key "$d" steps) steps  $(key "$d" wall_corrections) corrections" >&2
 }
-$B/mpsfem-pre cases/plate_clamped.spec -o "$T/plate.h5" -q
-$B/mpsfem-pre cases/hydrostatic2d.spec -o "$T/h2.h5" -q
-$B/mpsfem-pre cases/tank3d_rigid.spec -o "$T/t3.h5" -q --set fluid.spacing=0.01
-bench plate-600-elements "$T/plate.h5" 1 --set time.end=0.2 --set time.snapshot_interval=0
-bench hydrostatic2d "$T/h2.h5" 1 --set time.end=0.02 --set time.snapshot_interval=0
-bench hydrostatic2d "$T/h2.h5" 2 --set time.end=0.02 --set time.snapshot_interval=0
-bench tank3d-rigid-l0=0.01 "$T/t3.h5" 2 --set time.end=0.005 --set time.snapshot_interval=0
+# err NAME REF [probe_error options]: the run's probe errors against run REF, into its row
+err() {
+    name=$1 ref=$2; shift 2
+    [ -f "$T/r_$name/probes.h5" ] && [ -f "$T/r_$ref/probes.h5" ] || return 0
+    $PY scripts/probe_error.py "$T/r_$name" "$T/r_$ref" --period $PERIOD --csv "$@" >"$T/e" || return 0
+    eW=$(awk -F, '$1 == "W" && $2 == "e_rms" { print $3 }' "$T/e")
+    eP=$(awk -F, '$1 == "P" && $2 == "e_rms" { print $3 }' "$T/e")
+    eK=$(awk -F, '$1 == "P" && $2 == "e_peak" { print $3 }' "$T/e")
+    awk -F, -v OFS=, -v n="$name" -v r="$ref" -v a="$eW" -v b="$eP" -v c="$eK" \
+        '$1 == n { $30 = r; $31 = a; $32 = b; $33 = c } { print }' "$CSV" >"$T/csv" && cp "$T/csv" "$CSV"
+}
+
+# ---- speed rows: short, repeated ----
+model plate cases/plate_clamped.spec
+model h2 cases/hydrostatic2d.spec
+run plate-600-elements plate 3 - - fixed - 1 "$REPS" plate --set time.end=0.2 --set time.snapshot_interval=0
+run hydrostatic2d-1thread hydrostatic 2 0.005 shipped fixed - 1 "$REPS" h2 --set time.end=0.05 --set time.snapshot_interval=0
+run hydrostatic2d-2threads hydrostatic 2 0.005 shipped fixed - 2 "$REPS" h2 --set time.end=0.05 --set time.snapshot_interval=0
+
+# ---- the rigid 2-D tank under roll ----
+if [ "$QUICK" = 1 ]; then SP2="0.01" END2=$PERIOD; else SP2="0.01 0.007 0.005 0.004" END2=4.8936; fi
+S0="--set time.snapshot_interval=0 --set time.checkpoint_steps=0"
+for l0 in $SP2; do
+    for ramp in tanh none; do
+        [ "$QUICK" = 1 ] && [ $ramp = none ] && continue
+        model t2s_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp
+        model t2l_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS
+        base=tank2d-l0=$l0-ramp=$ramp
+        # the small-dt reference: the large-step scheme at the paper's dt (the shipped scheme
+        # loses particles at the finer spacings, so it is a row of its own, not the reference)
+        run $base-large-dt1e-4 tank2d 2 $l0 large fixed:1e-4 $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 $S0
+        run $base-shipped-dt1e-4 tank2d 2 $l0 shipped fixed:1e-4 $ramp "$THREADS" 1 t2s_$l0$ramp --set time.end=$END2 $S0
+        run $base-large-dt1e-3 tank2d 2 $l0 large fixed:1e-3 $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 \
+            --set time.dt=1e-3 $S0
+        run $base-large-adaptive tank2d 2 $l0 large adaptive $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 $ADAPT $S0
+        for v in shipped-dt1e-4 large-dt1e-3 large-adaptive; do err $base-$v $base-large-dt1e-4; done
+    done
+done
+
+# ---- the rigid 3-D tank ----
+if [ "$QUICK" = 1 ]; then SP3="0.02" END3=0.4; else SP3="0.02 0.01" END3=$PERIOD; fi
+for l0 in $SP3; do
+    model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
+    model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+    base=tank3d-l0=$l0
+    run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
+    run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $ADAPT $S0
+    err $base-large-adaptive $base-shipped-dt1e-4
+done
+
+# ---- a coupled tank: the 2-D strip at E = 20 MPa ----
+END4=0.3
+[ "$QUICK" = 1 ] || END4=1.0
+model c2s cases/tank2d_e20.spec --set fluid.spacing=0.01
+model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
+run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0
+run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $ADAPT $S0
+err tank2d-e20-l0=0.01-large-adaptive tank2d-e20-l0=0.01-shipped-dt1e-4
+
+$PY scripts/bench_report.py "$CSV" "$OUT" "$QUICK"
+echo "bench: $CSV, $OUT/report.md" >&2

@@ -103,7 +103,7 @@ static uint64_t rec_hash(const rec *r)
                   s->last.ppe_iter, s->last.nunknown, s->last.nsurface, s->last.rebuilt, s->last.escaped_now, s->last.wall_fixed};
     long long ll[] = {s->step, s->steps, s->rebuilds, s->ppe_sum, s->wall_fixed, s->dt_clamped};
     double d[] = {s->t, s->next_out, s->next_snap, s->dt_min, s->dt_max, s->last.ppe_relres, s->last.vmax, s->last.amax,
-                  s->ppe_relres_max};
+                  s->ppe_relres_max, s->last.pmax};
     h = h5_hash_mix(h, ints, sizeof ints);
     h = h5_hash_mix(h, ll, sizeof ll);
     h = h5_hash_mix(h, d, sizeof d);
@@ -300,6 +300,7 @@ static const field FIELDS[] = {
     F('i', "last_wall_fixed", last.wall_fixed),
     F('d', "last_vmax", last.vmax),
     F('d', "last_amax", last.amax),
+    F('d', "last_pmax", last.pmax),
 };
 #undef F
 

@@ -32,7 +32,8 @@
  *                     ppe_max, warnings, ppe_warn, nescaped (int);
  *                     last_ppe_iter, last_nunknown, last_nsurface, last_rebuilt,
  *                     last_escaped_now, last_wall_fixed (int), last_ppe_relres, last_vmax (m/s),
- *                     last_amax (m/s^2): the previous step's mps_step_stats (drives adaptive dt)
+ *                     last_amax (m/s^2), last_pmax (Pa): the previous step's mps_step_stats (drives
+ *                     adaptive dt)
  *   /particles/       [np] in the solver's current slot order (not ID order):
  *                     position, velocity, X0, xb ([np][3] double: m, m/s, m tank frame, m at
  *                     the last neighbour build), pressure (double, Pa), type (int8),
@@ -56,7 +57,7 @@
 #include "runio.h"
 
 #define CKPT_SCHEMA "mpsfem-checkpoint"
-#define CKPT_SCHEMA_VERSION 3
+#define CKPT_SCHEMA_VERSION 4
 #define CKPT_PATH_MAX 4096
 
 /* What identifies the run a checkpoint belongs to. */

@@ -39,6 +39,11 @@ void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, doubl
     *F0 = f * sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
 }
 
+double mps_gamma(const mps_params *p, double dt)
+{
+    return p->gamma_time > 0 ? fmin(1.0, dt / p->gamma_time) : p->gamma;
+}
+
 /* the pressure the gradient model sees: max(P, 0) with mps.clamp_negative */
 static inline double clampv(const mps_params *p, double v)
 {
@@ -79,6 +84,7 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->nu = c->nu;
     p->g = c->g;
     p->gamma = c->gamma;
+    p->gamma_time = c->gamma_time;
     p->surf_thr = c->surf_thr;
     p->beta = c->surf_beta;
     p->coll_dist = c->coll_dist * m->l0;
@@ -524,7 +530,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
     int *col = s->ppe.col;
     double *val = s->ppe.val;
     double c = 2.0 * dim / (p->n0_lap * p->lambda);
-    double cdiv = (1 - p->gamma) * p->rho / dt * dim / p->n0, cpc = p->gamma * p->rho / (dt * dt);
+    /* the density error relaxes at gamma / dt per second (its part of the corrected velocity's
+     * divergence): with mps.gamma_time that rate is 1 / tau at any step */
+    double gam = mps_gamma(p, dt);
+    double cdiv = (1 - gam) * p->rho / dt * dim / p->n0, cpc = gam * p->rho / (dt * dt);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int ri = s->row[i];
@@ -991,6 +1000,10 @@ static mf_status guards(mps_sys *s, const motion *mo, double t, mps_step_stats *
         if (!out && p->wall_limit && wall_limit(s, mo, t, R, X, i))
             stt->wall_fixed++;
         if (out) {
+            if (!stt->escaped_now) {
+                stt->escaped_id = s->id[i];
+                memcpy(stt->escaped_X, X, sizeof X);
+            }
             s->type[i] = PT_ESCAPED;
             s->v[3 * i] = s->v[3 * i + 1] = s->v[3 * i + 2] = 0;
             s->p[i] = 0;
@@ -1058,11 +1071,14 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
      * rounding, so a solve counts as short only beyond that */
     stt->ppe_short = s->ppe.n > 0 && stt->ppe_relres > p->ppe_tol * (1 + 1e-12);
     int nsurf = 0;
+    double pm = 0;
     for (int i = 0; i < s->np; i++) {
         s->p[i] = s->row[i] >= 0 ? s->sol[s->row[i]] : 0.0;
         nsurf += s->type[i] == PT_FLUID && s->surf[i];
+        pm = fmax(pm, clampv(p, s->p[i]));
     }
     stt->nsurface = nsurf;
+    stt->pmax = pm;
     /* 3. correction */
     correct(s, dt, split, stt);
     if (split)

@@ -31,6 +31,7 @@ typedef struct mps_params {
     double n0, n0_lap, lambda, F0;/* lattice constants: number density (re_n, re_lap), eq. 7, |F|0 */
     double rho, nu, g;            /* kg/m^3, m^2/s, m/s^2 */
     double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
+    double gamma_time;            /* s: > 0: eq. 8's gamma = min(1, dt / gamma_time) each step */
     double coll_dist, coll_e;     /* m, - */
     double shift;                 /* particle shifting coefficient A (0: off) */
     double shift_cap;             /* largest shift per step, m */
@@ -58,8 +59,12 @@ typedef struct mps_step_stats {
     int nunknown, nsurface;
     int rebuilt;                  /* neighbour lists rebuilt this step */
     int escaped_now;              /* particles that escaped this step */
+    int escaped_id;               /* the first of them: model index, tank-frame position (m) */
+    double escaped_X[3];
     int wall_fixed;               /* fluid particles put back on a wall surface this step */
     double vmax, amax;            /* largest fluid speed (m/s) and pressure acceleration (m/s^2) */
+    double pmax;                  /* largest pressure the gradient model acted with (P - R with the split;
+                                   * its zeroth-order term stiffens the packing: time.cfl_pressure), Pa */
     double tphase[6];             /* wall-clock seconds of the step's phases (MPS_PHASE_*): timing
                                    * only, never state (not checkpointed, not in any result) */
 } mps_step_stats;
@@ -122,6 +127,10 @@ typedef struct mps_sys {
  * initial square/cubic lattice of spacing l0. */
 void mps_lattice_constants(int dim, double l0, double re_n, double re_lap, double *n0, double *n0_lap, double *lambda,
                            double *F0);
+
+/* The weight gamma of eq. 8's number-density term for a step dt: mps.gamma, or with
+ * mps.gamma_time = tau > 0, min(1, dt / tau). */
+double mps_gamma(const mps_params *p, double dt);
 
 /* Particles the solver can hold: [np][3] arrays are indexed 3 i + q in int. */
 #define MPS_NP_MAX (INT_MAX / 3)

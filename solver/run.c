@@ -11,8 +11,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "case.h"
@@ -33,7 +35,7 @@ typedef struct run_stats {
     double ppe_relres_max;       /* the worst relative residual a solve ended at */
     long wall_fixed;             /* wall-limit corrections */
     long dt_clamped;             /* adaptive steps taken at time.dt_min below the CFL step */
-    double wall0, last_warn, last_warn_ppe, last_warn_dt; /* wall clock of the last warning of each kind */
+    double wall0, last_warn, last_warn_ppe, last_warn_dt, last_warn_wall; /* wall clock of the last warning of each kind */
     double tphase[MPS_NPHASE];   /* wall-clock seconds per phase of the fluid step, this process */
     double tcouple, toutput;     /* the structural half of coupled steps; probes, snapshots, checkpoints */
 } run_stats;
@@ -83,6 +85,13 @@ static mf_status write_snapshot(const char *rundir, int index, const mps_sys *s,
     return runio_write_snapshot(rundir, index, &sn, e);
 }
 
+/* the process's peak resident memory, MB (Linux reports ru_maxrss in KiB) */
+static double peak_mb(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) ? 0.0 : ru.ru_maxrss / 1024.0;
+}
+
 static void fmt_eta(double s, char *buf, size_t n)
 {
     if (!isfinite(s) || s < 0)
@@ -106,12 +115,12 @@ static mf_status write_summary(const char *rundir, const char *status, const run
              "ppe_iter_mean = %.2f\nppe_iter_max = %d\nparticles = %d\nfluid_particles = %d\n"
              "particle_steps_per_s = %.6g\nfluid_particle_steps_per_s = %.6g\nescaped = %d\nwarnings = %d\n"
              "ppe_not_converged = %d\nppe_relres_max = %.6g\ndt_clamped = %ld\nneighbour_rebuilds = %ld\n"
-             "wall_corrections = %ld\nthreads = %d\n",
+             "wall_corrections = %ld\nthreads = %d\npeak_memory_mb = %.1f\n",
              status, rs->steps, t, wall, rs->steps ? rs->dt_min : 0, rs->dt_max, rs->steps ? (double)rs->ppe_sum / rs->steps : 0,
              rs->ppe_max, np, nfluid, wall > 0 ? np * (double)rs->steps / wall : 0,
              wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->ppe_relres_max,
              rs->dt_clamped, rs->rebuilds,
-             rs->wall_fixed, omp_get_max_threads());
+             rs->wall_fixed, omp_get_max_threads(), peak_mb());
     if (extra)
         snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "%s", extra);
     /* where the wall time of this process went (a resumed run: since the resume) */
@@ -130,7 +139,8 @@ static mf_status write_summary(const char *rundir, const char *status, const run
  * 0.2 as the code has always used). */
 #define RUN_VISC_NUMBER 0.2
 
-/* Next time step: fixed, or CFL-adaptive on the largest speed and pressure acceleration.
+/* Next time step: fixed, or CFL-adaptive on the largest speed and pressure acceleration
+ * (time.cfl_accel; gravity alone when 0).
  * The steps before t_end are evened out (two halves when less than two steps remain), so
  * the last one is never a sliver: the PPE's density term scales as 1/dt^2, and a step of
  * 1e-12 s would give the end state an arbitrary pressure kick.  *cfl gets the adaptive
@@ -144,8 +154,12 @@ static double next_dt(const mf_case *c, const mps_step_stats *last, double t, do
         dt = c->dt_max;
         if (last->vmax > 0)
             dt = fmin(dt, c->cfl * c->l0 / last->vmax);
-        double a = last->amax + c->g;
-        dt = fmin(dt, c->cfl * sqrt(c->l0 / a));
+        if (c->cfl_accel > 0)
+            dt = fmin(dt, c->cfl_accel * sqrt(c->l0 / (last->amax + c->g)));
+        else
+            dt = fmin(dt, c->cfl * sqrt(c->l0 / c->g));
+        if (c->cfl_pressure > 0 && last->pmax > 0)
+            dt = fmin(dt, c->cfl_pressure * c->l0 * sqrt(c->rho / last->pmax));
         if (c->nu > 0)
             dt = fmin(dt, RUN_VISC_NUMBER * c->l0 * c->l0 / c->nu);
         *cfl = dt;
@@ -233,7 +247,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         pr.type[k] = c->probe[k].type;
         memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
     }
-    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9, .last_warn_ppe = -1e9, .last_warn_dt = -1e9};
+    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9, .last_warn_ppe = -1e9, .last_warn_dt = -1e9, .last_warn_wall = -1e9};
     mps_step_stats last = {0};
     double t = 0, last_print = now(), tstart_wall = now();
     long step = 0;
@@ -357,6 +371,10 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.ppe_max = last.ppe_iter > rs.ppe_max ? last.ppe_iter : rs.ppe_max;
         rs.rebuilds += last.rebuilt;
         rs.wall_fixed += last.wall_fixed;
+        if (last.wall_fixed && !o->quiet && now() - rs.last_warn_wall > WARN_EVERY && (rs.last_warn_wall = now()) > 0)
+            fprintf(stderr, "mpsfem-solver: warning: the wall limit put %d fluid particle%s back at step %ld (t = %.6g s); "
+                            "%ld corrections so far\n",
+                    last.wall_fixed, last.wall_fixed == 1 ? "" : "s", step, t, rs.wall_fixed);
         if (last.nunknown > 0)
             rs.ppe_relres_max = fmax(rs.ppe_relres_max, last.ppe_relres);
         if (last.ppe_short) { /* above mps.ppe_tol, within mps.ppe_fail_residual (mps_step fails beyond) */
@@ -370,8 +388,10 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         if (last.escaped_now) {
             rs.warnings++;
             if (!o->quiet && now() - rs.last_warn > WARN_EVERY && (rs.last_warn = now()) > 0)
-                fprintf(stderr, "mpsfem-solver: warning: %d particle%s left the tank at step %ld (t = %.6g s); %d in all\n",
-                        last.escaped_now, last.escaped_now > 1 ? "s" : "", step, t, s.nescaped);
+                fprintf(stderr, "mpsfem-solver: warning: %d particle%s left the tank at step %ld (t = %.6g s; particle %d at "
+                                "%.4g %.4g %.4g m in the tank frame); %d in all\n",
+                        last.escaped_now, last.escaped_now > 1 ? "s" : "", step, t, last.escaped_id, last.escaped_X[0],
+                        last.escaped_X[1], last.escaped_X[2], s.nescaped);
             if (s.nescaped > c->escape_limit) { /* particles escaping: a numerical failure (README) */
                 st = MF_ERR(e, MF_ENUM,
                             "%d particle%s left the tank by step %ld (t = %.6g s), more than mps.escape_limit = %d: the "

@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""bench_report.py - OUT/report.md (and OUT/cost_error.png with gnuplot) from the benchmark's
+results.csv.  Usage: bench_report.py RESULTS.csv OUTDIR QUICK"""
+import csv
+import os
+import platform
+import subprocess
+import sys
+
+# The peer, run beside ours on this machine (issue 16): DualSPHysics 5.4, CPU, OpenMP, 2 threads,
+# the rigid 3-D tank over one roll period.
+PEER = [("0.02", 30.5, 4264), ("0.01", 388.0, 8532)]
+
+
+def sh(cmd):
+    try:
+        return subprocess.run(cmd, shell=True, capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+def num(r, k):
+    try:
+        return float(r[k])
+    except (KeyError, ValueError):
+        return float("nan")
+
+
+def fmt(x, f="%.3g"):
+    return "-" if x != x else f % x
+
+
+def err_of(r):
+    """the run's error: the worse of the wave height's and the pressure window means' rms"""
+    e = [num(r, "e_W"), num(r, "e_P_rms")]
+    e = [x for x in e if x == x]
+    return max(e) if e else float("nan")
+
+
+def pareto(rows):
+    """indices of the runs no other run beats in both wall time and error"""
+    pts = [(num(r, "wall_s"), err_of(r), i) for i, r in enumerate(rows)]
+    pts = [p for p in pts if p[0] == p[0] and p[1] == p[1]]
+    front = []
+    for w, e, i in pts:
+        if not any((w2 <= w and e2 <= e) and (w2 < w or e2 < e) for w2, e2, _ in pts):
+            front.append(i)
+    return set(front)
+
+
+def main(argv):
+    if len(argv) != 4:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    rows = list(csv.DictReader(open(argv[1])))
+    out, quick = argv[2], argv[3] == "1"
+    cpu = sh("lscpu | sed -n 's/^Model name: *//p'") or platform.processor()
+    commit = sh("git rev-parse --short HEAD") + (" (modified)" if sh("git status --porcelain -uno") else "")
+    L = []
+    L.append("# Benchmark: speed against error%s\n" % (" (QUICK=1)" if quick else ""))
+    L.append("Written by `make bench%s` (scripts/bench.sh, scripts/bench_report.py) on %s; %s, %s cores; "
+             "commit %s.  Wall times are single runs (the speed rows: medians of `reps`); on a shared machine "
+             "compare ratios within one report.\n" % (" QUICK=1" if quick else "", sh("date -u +%Y-%m-%d"), cpu,
+                                                       os.cpu_count(), commit))
+    L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
+             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`; docs/method.md section 1.6), at "
+             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`).  Errors are against the "
+             "row named in `ref` (the large-step scheme at dt = 1e-4 s, or the shipped scheme where so named): "
+             "e_W the wave height at W, e_P the 10 ms window means of the pressure at P (rms over the run, and "
+             "the worst per-period peak), each relative to the reference's range or peak.\n")
+    L.append("## Runs\n")
+    L.append("| run | status | wall s | steps | dt s | PPE it | particle-steps/s | MB | corrections | escaped | e_W | e_P rms | e_P peak | ref |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    front = pareto(rows)
+    for i, r in enumerate(rows):
+        dt = "%s..%s" % (fmt(num(r, "dt_min_s")), fmt(num(r, "dt_max_s")))
+        L.append("| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["name"], " *" if i in front else "", r["status"], fmt(num(r, "wall_s"), "%.2f"), r["steps"], dt,
+            fmt(num(r, "ppe_iter_mean"), "%.0f"), fmt(num(r, "particle_steps_per_s")), fmt(num(r, "peak_memory_mb"), "%.0f"),
+            r["wall_corrections"], r["escaped"], fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak")),
+            r["ref"] or "-"))
+    L.append("\n`*`: on the Pareto front of wall time against error (no other run is both faster and more accurate).\n")
+
+    L.append("## Where the time goes (per cent of the run's wall time)\n")
+    ph = ["time_neighbours_s", "time_explicit_s", "time_density_surface_s", "time_ppe_assembly_s", "time_ppe_solve_s",
+          "time_correction_s", "time_coupling_s", "time_output_s"]
+    L.append("| run | neighbours | explicit | density, surface | PPE assembly | PPE solve | correction | coupling | I/O |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        w = num(r, "wall_s")
+        if not w > 0 or int(r["reps"] or 1) > 1:
+            continue  # repeated rows: the phases are of the last repeat, not the median
+        L.append("| %s | %s |" % (r["name"], " | ".join(fmt(100 * num(r, k) / w, "%.0f") for k in ph)))
+    L.append("")
+
+    L.append("## Beside the peer\n")
+    L.append("DualSPHysics 5.4 (weakly compressible SPH, CPU, OpenMP, 2 threads), measured on this machine (issue 16): "
+             "the rigid 3-D tank over one roll period.\n")
+    L.append("| l0 m | peer: wall s (steps) | ours: run | ours: wall s | simulated s | ours, per period s |")
+    L.append("|---|---|---|---|---|---|")
+    for l0, w, n in PEER:
+        for r in rows:
+            if r["scene"] == "tank3d" and r["l0_m"] == l0:
+                t = num(r, "t_end_s")
+                per = num(r, "wall_s") * 1.6312 / t if t > 0 else float("nan")
+                L.append("| %s | %.1f (%d) | %s | %s | %s | %s |" % (l0, w, n, r["name"], fmt(num(r, "wall_s"), "%.1f"),
+                                                                 fmt(t, "%.3g"), fmt(per, "%.0f")))
+    L.append("\nA run shorter than a period is scaled to one (the first 0.4 s is the ramp's gentle start: the scaled "
+             "figure is a lower bound).\n")
+
+    h1 = [r for r in rows if r["name"] == "hydrostatic2d-1thread"]
+    h2 = [r for r in rows if r["name"] == "hydrostatic2d-2threads"]
+    if h1 and h2 and num(h2[0], "wall_s") > 0:
+        L.append("## Threads\n")
+        L.append("The 2-D hydrostatic column (1,712 particles): 2 threads %.2f times faster than 1 (median of %s).\n" % (
+            num(h1[0], "wall_s") / num(h2[0], "wall_s"), h1[0]["reps"]))
+
+    # the error-against-cost plot
+    pts = [(num(r, "wall_s"), err_of(r), r["name"], i in front) for i, r in enumerate(rows)]
+    pts = [p for p in pts if p[0] > 0 and p[1] > 0]
+    if pts and sh("command -v gnuplot"):
+        dat = os.path.join(out, "cost_error.dat")
+        with open(dat, "w") as f:
+            for w, e, n, fr in sorted(pts):
+                f.write("%g %g %s %d\n" % (w, e, n, fr))
+        with open(os.path.join(out, "front.dat"), "w") as f:
+            for w, e, n, fr in sorted(p for p in pts if p[3]):
+                f.write("%g %g\n" % (w, e))
+        gp = ("set terminal pngcairo size 900,600; set output '%s/cost_error.png'; set logscale xy; "
+              "set xlabel 'wall time (s)'; set ylabel 'error: max(e_W, e_P rms)'; set key top right; "
+              "plot '%s' using 1:2 with points pt 7 title 'runs', '' using 1:2:3 with labels offset 0,1 font ',7' notitle, "
+              "'%s/front.dat' with linespoints lw 2 title 'Pareto front'" % (out, dat, out))
+        subprocess.run(["gnuplot", "-e", gp])
+        if os.path.exists(os.path.join(out, "cost_error.png")):
+            L.append("## Error against cost\n")
+            L.append("![error against wall time](cost_error.png)\n")
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
