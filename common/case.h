@@ -72,6 +72,7 @@ typedef struct mf_case {
     int adaptive, ckpt_steps, ckpt_keep;
     int dt_min_clamps;              /* adaptive steps allowed at dt_min below the CFL step */
     double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, shift, ppe_tol;
+    double coll_wall;         /* l0: mps.collision_distance_wall; 0: collision_distance */
     double gamma_time;        /* s: gamma = min(1, dt / gamma_time) when > 0 */
     int grad, ppe_maxit, precond, clamp_neg, wall_limit, escape_limit;
     double hydro_split;

@@ -184,6 +184,11 @@ static const spec_keydef KEYS[] = {
   "hydrostatic split: from this ratio q up a column gets the whole R, linearly from split_q_off (must exceed it)"},
  {"mps", "collision_distance", SPEC_REAL, "l0", 0, 1, "0.5", NULL, 0,
   "particle pairs closer than this are separated by an inelastic collision; 0: off"},
+ {"mps", "collision_distance_wall", SPEC_REAL, "l0", 0, 1, "0", NULL, 0,
+  "the collision distance of a wall particle and a fluid particle short of neighbours (number density below "
+  "mps.surface_beta n0: a film, a jet, a drop); 0: mps.collision_distance.  The tank's inner surface lies half a "
+  "spacing in front of its first wall layer, so at 0.5 such a particle meets a wall particle only once it has "
+  "crossed that surface: a film or jet at P = 0 reaches the wall limit first"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},
  {"mps", "escape_limit", SPEC_INT, "-", 0, 1e9, "0", NULL, SPEC_RUNTIME,
   "particles that may leave the tank (beyond the escape box around the walls; they are then frozen and counted: "

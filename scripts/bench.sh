@@ -1,8 +1,8 @@
 #!/bin/sh
 # bench.sh - `make bench`: speed against error on a matrix of scenes and settings.
 # Writes OUT/results.csv (one row a run), OUT/report.md and OUT/*.png (scripts/bench_report.py).
-#   QUICK=1      the short matrix (a few minutes on 2 cores); OUT defaults to bench/quick
-#   OUT=DIR      where to write (default bench, or bench/quick with QUICK=1)
+#   QUICK=1      the short matrix (a few minutes on 2 cores; the report says QUICK)
+#   OUT=DIR      where to write (default bench)
 #   THREADS=N    threads of the timed runs (default 2); REPS=N repeats of the short speed rows
 #                (median, default 3)
 # Scenes: the plate alone; the 2-D hydrostatic column (1 and 2 threads); the rigid 2-D tank
@@ -15,17 +15,17 @@ set -eu
 cd "$(dirname "$0")/.."
 B=bin PY=/usr/bin/python3
 QUICK=${QUICK:-0}
-if [ "$QUICK" = 1 ]; then OUT=${OUT:-bench/quick}; else OUT=${OUT:-bench}; fi
+OUT=${OUT:-bench}
 THREADS=${THREADS:-2} REPS=${REPS:-3}
 T=$(mktemp -d /tmp/mpsfem-bench.XXXXXX); trap 'rm -rf "$T"' EXIT
 mkdir -p "$OUT"
 CSV=$OUT/results.csv
 PERIOD=1.6312
 # the large-step scheme (docs/method.md section 1.6): gamma from the relaxation time, shifting
-LS="--set mps.gamma_time=0.005 --set mps.shifting=0.02"
+LS="--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9"
 ADAPT="--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.dt_max=2e-3"
 
-echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,reps" >"$CSV"
+echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,e_D,reps" >"$CSV"
 
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
@@ -47,12 +47,12 @@ run() {
     d=$T/r_$name w=$(median <"$T/walls")
     row="$name,$scene,$dim,$l0,$scheme,$dtm,$ramp,$thr,$(key "$d" t_end_s),$(key "$d" status),$w"
     for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do row="$row,$(key "$d" $k)"; done
-    row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", w > 0 ? n * s / w : 0 }')"
+    row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", (w > 0 ? n * s / w : 0) }')"
     for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
         time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
         row="$row,$(key "$d" $k)"
     done
-    echo "$row,,,,,$reps" >>"$CSV"
+    echo "$row,,,,,,$reps" >>"$CSV"
     echo "$(key "$d" status)  $w s  $(key "$d" steps) steps  $(key "$d" wall_corrections) corrections" >&2
 }
 # err NAME REF [probe_error options]: the run's probe errors against run REF, into its row
@@ -63,8 +63,9 @@ err() {
     eW=$(awk -F, '$1 == "W" && $2 == "e_rms" { print $3 }' "$T/e")
     eP=$(awk -F, '$1 == "P" && $2 == "e_rms" { print $3 }' "$T/e")
     eK=$(awk -F, '$1 == "P" && $2 == "e_peak" { print $3 }' "$T/e")
-    awk -F, -v OFS=, -v n="$name" -v r="$ref" -v a="$eW" -v b="$eP" -v c="$eK" \
-        '$1 == n { $30 = r; $31 = a; $32 = b; $33 = c } { print }' "$CSV" >"$T/csv" && cp "$T/csv" "$CSV"
+    eD=$(awk -F, '$1 ~ /^[A-F]$/ && $2 == "e_rms" { if ($3 > m) m = $3 } END { if (m != "") print m }' "$T/e")
+    awk -F, -v OFS=, -v n="$name" -v r="$ref" -v a="$eW" -v b="$eP" -v c="$eK" -v d="$eD" \
+        '$1 == n { $30 = r; $31 = a; $32 = b; $33 = c; $34 = d } { print }' "$CSV" >"$T/csv" && cp "$T/csv" "$CSV"
 }
 
 # ---- speed rows: short, repeated ----
@@ -75,39 +76,65 @@ run hydrostatic2d-1thread hydrostatic 2 0.005 shipped fixed - 1 "$REPS" h2 --set
 run hydrostatic2d-2threads hydrostatic 2 0.005 shipped fixed - 2 "$REPS" h2 --set time.end=0.05 --set time.snapshot_interval=0
 
 # ---- the rigid 2-D tank under roll ----
-if [ "$QUICK" = 1 ]; then SP2="0.01" END2=$PERIOD; else SP2="0.01 0.007 0.005 0.004" END2=4.8936; fi
+# errors: at the spacings in SPE over two periods against the shipped scheme at the paper's
+# dt = 1e-4 s (it holds there); robustness and cost: the large-step scheme, adaptive, at every
+# spacing in SPR, with and without the start ramp, over three periods
 S0="--set time.snapshot_interval=0 --set time.checkpoint_steps=0"
-for l0 in $SP2; do
+if [ "$QUICK" = 1 ]; then SPE="0.01" SPR="0.007"; else SPE="0.01 0.005" SPR="0.01 0.007 0.005 0.004"; fi
+END2=3.2624
+for l0 in $SPE; do
+    model t2s_$l0 cases/tank2d_rigid.spec --set fluid.spacing=$l0
+    model t2l_$l0 cases/tank2d_rigid.spec --set fluid.spacing=$l0 $LS
+    base=tank2d-l0=$l0
+    run $base-shipped-dt1e-4 tank2d 2 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t2s_$l0 --set time.end=$END2 $S0
+    [ "$QUICK" = 1 ] || run $base-large-dt1e-4 tank2d 2 $l0 large fixed:1e-4 tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $S0
+    run $base-large-dt1e-3 tank2d 2 $l0 large fixed:1e-3 tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 --set time.dt=1e-3 $S0
+    run $base-large-adaptive tank2d 2 $l0 large adaptive tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $ADAPT $S0
+    for tol in 1e-6 1e-4; do
+        run $base-large-adaptive-ppe_tol=$tol tank2d 2 $l0 large adaptive tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 \
+            $ADAPT --set mps.ppe_tol=$tol --set mps.ppe_fail_residual=$tol $S0
+    done
+    for v in large-dt1e-4 large-dt1e-3 large-adaptive large-adaptive-ppe_tol=1e-6 large-adaptive-ppe_tol=1e-4; do
+        err $base-$v $base-shipped-dt1e-4
+    done
+done
+for l0 in $SPR; do
     for ramp in tanh none; do
-        [ "$QUICK" = 1 ] && [ $ramp = none ] && continue
-        model t2s_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp
-        model t2l_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS
-        base=tank2d-l0=$l0-ramp=$ramp
-        # the small-dt reference: the large-step scheme at the paper's dt (the shipped scheme
-        # loses particles at the finer spacings, so it is a row of its own, not the reference)
-        run $base-large-dt1e-4 tank2d 2 $l0 large fixed:1e-4 $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 $S0
-        run $base-shipped-dt1e-4 tank2d 2 $l0 shipped fixed:1e-4 $ramp "$THREADS" 1 t2s_$l0$ramp --set time.end=$END2 $S0
-        run $base-large-dt1e-3 tank2d 2 $l0 large fixed:1e-3 $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 \
-            --set time.dt=1e-3 $S0
-        run $base-large-adaptive tank2d 2 $l0 large adaptive $ramp "$THREADS" 1 t2l_$l0$ramp --set time.end=$END2 $ADAPT $S0
-        for v in shipped-dt1e-4 large-dt1e-3 large-adaptive; do err $base-$v $base-large-dt1e-4; done
+        model t2r_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS
+        run tank2d-l0=$l0-ramp=$ramp-large-adaptive-3periods tank2d 2 $l0 large adaptive $ramp "$THREADS" 1 t2r_$l0$ramp \
+            --set time.end=4.8936 $ADAPT $S0
     done
 done
 
 # ---- the rigid 3-D tank ----
-if [ "$QUICK" = 1 ]; then SP3="0.02" END3=0.4; else SP3="0.02 0.01" END3=$PERIOD; fi
-for l0 in $SP3; do
+# QUICK: the first 0.4 s at l0 = 0.02 m; full: one roll period at 0.02 m (the shipped scheme at
+# dt = 1e-4 s the reference), the Laplacian radius 4.0 (shipped) against 3.1 and 2.1 l0, and at
+# 0.01 m the large-step scheme's period against the shipped scheme's first 0.4 s
+if [ "$QUICK" = 1 ]; then END3=0.4; else END3=$PERIOD; fi
+l0=0.02 base=tank3d-l0=0.02
+model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
+model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
+run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $ADAPT $S0
+err $base-large-adaptive $base-shipped-dt1e-4
+# thread scaling on a scene big enough to share (the 2-D column is not)
+[ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $ADAPT $S0
+for rl in 3.1 2.1; do
+    model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS --set mps.re_laplacian=$rl
+    run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $ADAPT $S0
+    err $base-large-adaptive-re_lap=$rl $base-shipped-dt1e-4
+done
+if [ "$QUICK" != 1 ]; then
+    l0=0.01 base=tank3d-l0=0.01
     model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
     model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
-    base=tank3d-l0=$l0
-    run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
-    run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $ADAPT $S0
+    run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=0.4 $S0
+    run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$PERIOD $ADAPT $S0
     err $base-large-adaptive $base-shipped-dt1e-4
-done
+fi
 
-# ---- a coupled tank: the 2-D strip at E = 20 MPa ----
-END4=0.3
-[ "$QUICK" = 1 ] || END4=1.0
+# ---- a coupled tank: the 2-D strip at E = 20 MPa (errors: the wall's deflection at A-F) ----
+if [ "$QUICK" = 1 ]; then END4=0.8; else END4=$PERIOD; fi
 model c2s cases/tank2d_e20.spec --set fluid.spacing=0.01
 model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
 run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0

@@ -31,8 +31,9 @@ def fmt(x, f="%.3g"):
 
 
 def err_of(r):
-    """the run's error: the worse of the wave height's and the pressure window means' rms"""
-    e = [num(r, "e_W"), num(r, "e_P_rms")]
+    """the run's error: the worst of the wave height's, the pressure window means' and the
+    wall deflection's rms"""
+    e = [num(r, "e_W"), num(r, "e_P_rms"), num(r, "e_D")]
     e = [x for x in e if x == x]
     return max(e) if e else float("nan")
 
@@ -63,22 +64,24 @@ def main(argv):
              "compare ratios within one report.\n" % (" QUICK=1" if quick else "", sh("date -u +%Y-%m-%d"), cpu,
                                                        os.cpu_count(), commit))
     L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
-             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`; docs/method.md section 1.6), at "
-             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`).  Errors are against the "
-             "row named in `ref` (the large-step scheme at dt = 1e-4 s, or the shipped scheme where so named): "
-             "e_W the wave height at W, e_P the 10 ms window means of the pressure at P (rms over the run, and "
-             "the worst per-period peak), each relative to the reference's range or peak.\n")
+             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`; docs/method.md section 1.6), at "
+             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max 2e-3 s).  Errors "
+             "(scripts/probe_error.py) are against the row named in `ref`, the shipped scheme at the paper's step: "
+             "e_W the wave height at W (rms relative to its range), e_P the 10 ms window means of the pressure at "
+             "P (rms relative to the largest, and the worst per-period peak), e_D the worst wall deflection at "
+             "A-F (rms relative to its largest).  Short runs (QUICK) end before the waves and impacts are "
+             "large: their relative errors are of small signals.\n")
     L.append("## Runs\n")
-    L.append("| run | status | wall s | steps | dt s | PPE it | particle-steps/s | MB | corrections | escaped | e_W | e_P rms | e_P peak | ref |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    L.append("| run | status | wall s | steps | dt s | PPE it | particle-steps/s | MB | corrections | escaped | e_W | e_P rms | e_P peak | e_D | ref |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     front = pareto(rows)
     for i, r in enumerate(rows):
         dt = "%s..%s" % (fmt(num(r, "dt_min_s")), fmt(num(r, "dt_max_s")))
-        L.append("| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        L.append("| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["name"], " *" if i in front else "", r["status"], fmt(num(r, "wall_s"), "%.2f"), r["steps"], dt,
             fmt(num(r, "ppe_iter_mean"), "%.0f"), fmt(num(r, "particle_steps_per_s")), fmt(num(r, "peak_memory_mb"), "%.0f"),
             r["wall_corrections"], r["escaped"], fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak")),
-            r["ref"] or "-"))
+            fmt(num(r, "e_D")), r["ref"] or "-"))
     L.append("\n`*`: on the Pareto front of wall time against error (no other run is both faster and more accurate).\n")
 
     L.append("## Where the time goes (per cent of the run's wall time)\n")
@@ -108,12 +111,20 @@ def main(argv):
     L.append("\nA run shorter than a period is scaled to one (the first 0.4 s is the ramp's gentle start: the scaled "
              "figure is a lower bound).\n")
 
-    h1 = [r for r in rows if r["name"] == "hydrostatic2d-1thread"]
-    h2 = [r for r in rows if r["name"] == "hydrostatic2d-2threads"]
-    if h1 and h2 and num(h2[0], "wall_s") > 0:
+    pairs = [("hydrostatic2d-1thread", "hydrostatic2d-2threads", "the 2-D hydrostatic column"),
+             ("tank3d-l0=0.02-large-adaptive-1thread", "tank3d-l0=0.02-large-adaptive", "the rigid 3-D tank at l0 = 0.02 m")]
+    tl = []
+    for a, b, what in pairs:
+        ra = [r for r in rows if r["name"] == a]
+        rb = [r for r in rows if r["name"] == b]
+        if ra and rb and num(rb[0], "wall_s") > 0:
+            tl.append("- %s (%s particles): %s threads %.2f times faster than 1 (%s s against %s s)" % (
+                what, ra[0]["particles"], rb[0]["threads"], num(ra[0], "wall_s") / num(rb[0], "wall_s"),
+                rb[0]["wall_s"], ra[0]["wall_s"]))
+    if tl:
         L.append("## Threads\n")
-        L.append("The 2-D hydrostatic column (1,712 particles): 2 threads %.2f times faster than 1 (median of %s).\n" % (
-            num(h1[0], "wall_s") / num(h2[0], "wall_s"), h1[0]["reps"]))
+        L += tl
+        L.append("")
 
     # the error-against-cost plot
     pts = [(num(r, "wall_s"), err_of(r), r["name"], i in front) for i, r in enumerate(rows)]
@@ -127,7 +138,7 @@ def main(argv):
             for w, e, n, fr in sorted(p for p in pts if p[3]):
                 f.write("%g %g\n" % (w, e))
         gp = ("set terminal pngcairo size 900,600; set output '%s/cost_error.png'; set logscale xy; "
-              "set xlabel 'wall time (s)'; set ylabel 'error: max(e_W, e_P rms)'; set key top right; "
+              "set xlabel 'wall time (s)'; set ylabel 'error: max(e_W, e_P rms, e_D)'; set key top right; "
               "plot '%s' using 1:2 with points pt 7 title 'runs', '' using 1:2:3 with labels offset 0,1 font ',7' notitle, "
               "'%s/front.dat' with linespoints lw 2 title 'Pareto front'" % (out, dat, out))
         subprocess.run(["gnuplot", "-e", gp])

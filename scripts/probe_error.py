@@ -78,7 +78,7 @@ def main(argv):
             T = opt["--period"]
             if T > 0:
                 errs = []
-                for c in range(int(t0 / T + 1e-9), int(t1 / T + 1e-9)):
+                for c in range(int(t0 / T + 1e-9), int(t1 / T + 0.01)):  # a period 99 % sampled counts whole
                     m = ok & (e >= c * T) & (e < (c + 1) * T)
                     if m.any() and pwr[m].max() >= 0.25 * scale:
                         pr = pwr[m].max()

@@ -89,6 +89,7 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->beta = c->surf_beta;
     p->coll_dist = c->coll_dist * m->l0;
     p->coll_e = c->coll_e;
+    p->coll_wall = (c->coll_wall > 0 ? c->coll_wall : c->coll_dist) * m->l0;
     p->shift = c->shift;
     p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
@@ -368,26 +369,51 @@ static void explicit_accel(mps_sys *s)
 }
 
 /* Inelastic collisions of pairs closer than coll_dist (a common MPS stabiliser; Jacobi
- * update from the velocities before the pass, so the result does not depend on order). */
+ * update from the velocities before the pass, so the result does not depend on order).  A
+ * fluid particle short of neighbours (number density below surface_beta n0 at the positions
+ * before the pass) meets wall particles from coll_wall (mps.collision_distance_wall). */
 static void collisions(mps_sys *s, double dt)
 {
     const mps_params *p = &s->par;
-    if (p->coll_dist <= 0)
+    if (p->coll_dist <= 0 && p->coll_wall <= 0)
         return;
     const nbr_off *st = s->sstart;
     const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
-        double d[3] = {0, 0, 0}, r[3];
+        double d[3] = {0, 0, 0}, r[3], cw = p->coll_dist;
+        if (s->type[i] == PT_FLUID && p->coll_wall != p->coll_dist) {
+            /* a particle short of neighbours (n < surface_beta n0: a film, a jet, a drop)
+             * collides with wall particles from coll_wall */
+            double n = 0;
+            for (nbr_off k = st[i]; k < st[i + 1]; k++)
+                if (s->type[nb[k]] != PT_ESCAPED)
+                    n += kernel_w(dist(&s->x[3 * i], &s->x[3 * nb[k]], dim, r), p->re_n);
+            if (n < p->beta * p->n0)
+                cw = p->coll_wall;
+        }
+        /* wide wall contacts (cw above coll_dist) act once, along their mean direction with
+         * their mean velocity: summed pair by pair, two or three wall particles within 0.9 l0
+         * would each take the approach back and throw the particle off faster than it came */
+        int wide = cw != p->coll_dist, nw = 0;
+        double wn[3] = {0, 0, 0}, wv[3] = {0, 0, 0};
         if (s->type[i] == PT_FLUID)
             for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
                 if (!LIVE(s->type[j]))
                     continue;
                 double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-                if (rij >= p->coll_dist || rij == 0)
+                if (rij >= (s->type[j] == PT_WALL ? cw : p->coll_dist) || rij == 0)
                     continue;
+                if (wide && s->type[j] == PT_WALL) {
+                    for (int q = 0; q < dim; q++) {
+                        wn[q] += r[q] / rij;
+                        wv[q] += s->v[3 * j + q];
+                    }
+                    nw++;
+                    continue;
+                }
                 double vr = 0;
                 for (int q = 0; q < dim; q++)
                     vr += (s->v[3 * j + q] - s->v[3 * i + q]) * r[q] / rij;
@@ -397,6 +423,15 @@ static void collisions(mps_sys *s, double dt)
                 for (int q = 0; q < dim; q++)
                     d[q] += f * vr * r[q] / rij;
             }
+        double wl = sqrt(wn[0] * wn[0] + wn[1] * wn[1] + wn[2] * wn[2]);
+        if (nw && wl > 0) {
+            double vr = 0;
+            for (int q = 0; q < dim; q++)
+                vr += (wv[q] / nw - s->v[3 * i + q]) * wn[q] / wl;
+            if (vr < 0)
+                for (int q = 0; q < dim; q++)
+                    d[q] += (1 + p->coll_e) * vr * wn[q] / wl;
+        }
         for (int q = 0; q < 3; q++)
             dv[3 * i + q] = d[q];
     }
@@ -997,8 +1032,9 @@ static mf_status guards(mps_sys *s, const motion *mo, double t, mps_step_stats *
         if (!p->roof && X[1] > p->wall_top) /* above an open tank's walls: out once beside them */
             for (int a = 0; a < p->dim; a++)
                 out |= a != 1 && (X[a] < p->in_lo[a] || X[a] > p->in_hi[a]);
-        if (!out && p->wall_limit && wall_limit(s, mo, t, R, X, i))
-            stt->wall_fixed++;
+        double X0[3] = {X[0], X[1], X[2]};
+        if (!out && p->wall_limit && wall_limit(s, mo, t, R, X, i) && !stt->wall_fixed++)
+            memcpy(stt->wall_fixed_X, X0, sizeof X0);
         if (out) {
             if (!stt->escaped_now) {
                 stt->escaped_id = s->id[i];

@@ -33,6 +33,7 @@ typedef struct mps_params {
     double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
     double gamma_time;            /* s: > 0: eq. 8's gamma = min(1, dt / gamma_time) each step */
     double coll_dist, coll_e;     /* m, - */
+    double coll_wall;             /* m: the collision distance of fluid-wall pairs */
     double shift;                 /* particle shifting coefficient A (0: off) */
     double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */
@@ -62,6 +63,7 @@ typedef struct mps_step_stats {
     int escaped_id;               /* the first of them: model index, tank-frame position (m) */
     double escaped_X[3];
     int wall_fixed;               /* fluid particles put back on a wall surface this step */
+    double wall_fixed_X[3];       /* the first of them: tank-frame position before it was put back, m */
     double vmax, amax;            /* largest fluid speed (m/s) and pressure acceleration (m/s^2) */
     double pmax;                  /* largest pressure the gradient model acted with (P - R with the split;
                                    * its zeroth-order term stiffens the packing: time.cfl_pressure), Pa */

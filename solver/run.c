@@ -372,9 +372,10 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.rebuilds += last.rebuilt;
         rs.wall_fixed += last.wall_fixed;
         if (last.wall_fixed && !o->quiet && now() - rs.last_warn_wall > WARN_EVERY && (rs.last_warn_wall = now()) > 0)
-            fprintf(stderr, "mpsfem-solver: warning: the wall limit put %d fluid particle%s back at step %ld (t = %.6g s); "
-                            "%ld corrections so far\n",
-                    last.wall_fixed, last.wall_fixed == 1 ? "" : "s", step, t, rs.wall_fixed);
+            fprintf(stderr, "mpsfem-solver: warning: the wall limit put %d fluid particle%s back at step %ld (t = %.6g s; the "
+                            "first at %.4g %.4g %.4g m in the tank frame); %ld corrections so far\n",
+                    last.wall_fixed, last.wall_fixed == 1 ? "" : "s", step, t, last.wall_fixed_X[0], last.wall_fixed_X[1],
+                    last.wall_fixed_X[2], rs.wall_fixed);
         if (last.nunknown > 0)
             rs.ppe_relres_max = fmax(rs.ppe_relres_max, last.ppe_relres);
         if (last.ppe_short) { /* above mps.ppe_tol, within mps.ppe_fail_residual (mps_step fails beyond) */
