@@ -24,6 +24,9 @@
 #   STUDY_ROOT   folder of the studies                                 (runs)
 #   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
+#   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
+#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall;
+#                the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s), about ten times faster  (shipped)
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
 #                VTK_EVERY-th of them (mpsfem-post vtk --from --to --every)   (all)
@@ -43,6 +46,7 @@ STUDY_ROOT   ?= runs
 CASES_DIR    ?= cases
 PERIOD       ?= 1.6312
 PLOTS        ?= png
+SCHEME       ?= shipped
 VTK_FROM     ?=
 VTK_TO       ?=
 VTK_EVERY    ?=
@@ -50,6 +54,13 @@ VTK_EVERY    ?=
 STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
+# the large-step scheme's preprocessor and solver settings (SCHEME = large)
+study_pre_scheme = $(if $(filter large,$(SCHEME)),--set mps.gamma_time=0.005 --set mps.shifting=0.02 \
+                   --set mps.collision_distance_wall=0.9)
+study_dt_max     = $(shell awk -v l=$(call study_spacing,$(1)) 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); \
+                   printf "%.2g", d < 2e-3 ? d : 2e-3 }')
+study_run_scheme = $(if $(filter large,$(SCHEME)),--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 \
+                   --set time.cfl_pressure=0.3 --set time.dt_max=$(call study_dt_max,$(1)))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
 STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
                $(STUDY_DIR)/$(c)/impacts.done $(STUDY_DIR)/$(c)/wall.done)
@@ -62,7 +73,7 @@ study: $(STUDY_DIR)/report.md
 # (so Make reruns exactly what they affect).
 $(STUDY_DIR)/%/model.params: FORCE
 	@mkdir -p $(@D)
-	@v="spacing=$(call study_spacing,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
+	@v="spacing=$(call study_spacing,$*) scheme=$(SCHEME)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
 $(STUDY_DIR)/%/run.params: FORCE
 	@mkdir -p $(@D)
 	@v="end=$(call study_end,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
@@ -76,9 +87,12 @@ study_sets = $(if $(wildcard $(CASES_DIR)/$(1).spec),,$(if $(filter tank3d_e%,$(
 $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(BIN)/mpsfem-pre
 	@echo "study: preprocessing $* (l0 = $(call study_spacing,$*) m)"
 	@rm -rf $(@D)/run $(@D)/run.done
-	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*)
+	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*) \
+	    $(study_pre_scheme)
 
-# solver: fresh, or --resume when the folder holds a checkpoint of this model.  The stamp when
+# solver: fresh, or --resume when the folder holds a checkpoint of this model (the run's
+# spec.txt holds its step settings, SCHEME's among them: a resume sets only the end and the
+# checkpoint intervals).  The stamp when
 # the run ended well, or when it stopped on a numerical failure (exit 1: deterministic, a retry
 # would stop there again; its summary says why, and the report shows the case as stopped, with
 # what it computed up to there); any other failure (a signal, I/O) leaves no stamp and the next
@@ -88,7 +102,7 @@ $(STUDY_DIR)/%/run.done: $(STUDY_DIR)/%/model.h5 $(STUDY_DIR)/%/run.params $(BIN
 	    --set time.checkpoint_seconds=$(CKPT_SECONDS) $(if $(CKPT_STEPS),--set time.checkpoint_steps=$(CKPT_STEPS)); \
 	if ls $$d/ckpt/ckpt_*.h5 >/dev/null 2>&1 && [ -f $$d/spec.txt ]; then \
 	    echo "study: resuming $* from its last checkpoint"; $(BIN)/mpsfem-solver --resume $$d "$$@"; \
-	else echo "study: running $* to t = $(call study_end,$*) s"; $(BIN)/mpsfem-solver $< -o $$d "$$@"; fi; rc=$$?; \
+	else echo "study: running $* to t = $(call study_end,$*) s"; $(BIN)/mpsfem-solver $< -o $$d "$$@" $(call study_run_scheme,$*); fi; rc=$$?; \
 	if [ $$rc -eq 0 ] && grep -q '^status = ok$$' $$d/summary.txt; then touch $@; \
 	elif [ $$rc -eq 1 ] && grep -q '^status = failed$$' $$d/summary.txt; then \
 	    echo "study: $* stopped on a numerical failure; kept as it is (see its summary and the report)"; touch $@; \

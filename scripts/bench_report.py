@@ -83,6 +83,23 @@ def main(argv):
             r["wall_corrections"], r["escaped"], fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak")),
             fmt(num(r, "e_D")), r["ref"] or "-"))
     L.append("\n`*`: on the Pareto front of wall time against error (no other run is both faster and more accurate).\n")
+    sweep = [r for r in rows if r["name"].endswith("-3periods")]
+    if sweep:
+        clean = [r for r in sweep if r["status"] == "ok" and r["wall_corrections"] == "0" and r["escaped"] == "0"]
+        L.append("## Robustness: the large-step scheme over three roll periods\n")
+        L.append("%d of %d runs of the rigid 2-D tank (spacings and starts as named) ended ok with no wall-limit "
+                 "correction and none escaped:\n" % (len(clean), len(sweep)))
+        for r in sweep:
+            L.append("- %s: %s, %s corrections, %s escaped, %s steps (dt %s..%s s), %s s" % (
+                r["name"], r["status"], r["wall_corrections"], r["escaped"], r["steps"], fmt(num(r, "dt_min_s")),
+                fmt(num(r, "dt_max_s")), fmt(num(r, "wall_s"), "%.1f")))
+        L.append("")
+    L.append("## The shipped defaults\n")
+    L.append("The shipped cases keep the paper's scheme at dt = 1e-4 s: it is the reference every error here is "
+             "measured against, and it holds the fluid at the spacings the study uses.  The large-step scheme lies on "
+             "the front (about ten times cheaper for errors of the size the two schemes differ by at the paper's "
+             "step, docs/results.md \"Large steps\"), but a default must hold at every spacing and start: it becomes "
+             "the shipped default once the robustness list above is clean at every spacing.\n")
 
     L.append("## Where the time goes (per cent of the run's wall time)\n")
     ph = ["time_neighbours_s", "time_explicit_s", "time_density_surface_s", "time_ppe_assembly_s", "time_ppe_solve_s",
