@@ -119,7 +119,8 @@ static const spec_keydef KEYS[] = {
 
  {"probe", "type", SPEC_ENUM, "-", 0, 0, NULL, "pressure|wave|displacement", 0,
   "pressure: gauge pressure at a point, as the momentum equation acts with it (a negative PPE pressure "
-  "under mps.clamp_negative reads 0); wave: free-surface elevation above the floor at (x[, z]); "
+  "under mps.clamp_negative reads 0); wave: free-surface elevation above the floor at (x[, z]): the top of the "
+  "water column stacked up from the floor with gaps of at most 2 l0 (drops above it do not count); "
   "displacement: plate deflection at a point of a structure"},
  {"probe", "position", SPEC_VEC, "m", -1e3, 1e3, NULL, NULL, 0, "position in the tank frame"},
  {"probe", "radius", SPEC_REAL, "m", 0, 1, "0", NULL, 0,

@@ -2,6 +2,28 @@
 #include "probe.h"
 
 #include <math.h>
+#include <stdlib.h>
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The top of the water column in h[n] (heights of the fluid particles on the gauge line, tank
+ * frame, m): stacked up from the floor, each next particle at most WAVE_GAP l0 above the last;
+ * a drop or jet above a longer gap is not the column.  -inf when nothing stands within the gap
+ * of the floor (a dry gauge).  Sorts h. */
+#define WAVE_GAP 2.0
+static double column_top(double *h, int n, double l0)
+{
+    qsort(h, (size_t)n, sizeof *h, cmp_double);
+    double top = 0;
+    int any = 0;
+    for (int k = 0; k < n && h[k] - top <= WAVE_GAP * l0; k++)
+        top = h[k], any = 1;
+    return any ? top : -INFINITY;
+}
 
 void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t, const double *where, double *val)
 {
@@ -14,6 +36,8 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
             continue;
         const double *pos = where ? &where[3 * k] : pr->pos;
         double sw = 0, swp = 0, top = -INFINITY;
+        int nh = 0;
+        double *h = pr->type == PROBE_WAVE ? malloc(((size_t)s->np + 1) * sizeof *h) : NULL;
         for (int i = 0; i < s->np; i++) {
             int ty = s->type[i];
             if (ty != PT_FLUID && ty != PT_WALL)
@@ -31,9 +55,17 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
                 double h2 = (X[0] - pos[0]) * (X[0] - pos[0]);
                 if (dim == 3)
                     h2 += (X[2] - pos[2]) * (X[2] - pos[2]);
-                if (h2 < pr->radius * pr->radius && X[1] > top)
-                    top = X[1];
+                if (h2 < pr->radius * pr->radius) {
+                    if (X[1] > top)
+                        top = X[1];
+                    if (h)
+                        h[nh++] = X[1];
+                }
             }
+        }
+        if (h) { /* without the buffer (out of memory): the highest particle on the line */
+            top = column_top(h, nh, c->l0);
+            free(h);
         }
         if (pr->type == PROBE_PRESSURE)
             val[k] = sw > 0 ? swp / sw : 0;

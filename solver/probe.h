@@ -9,8 +9,10 @@
  *           check on the mode's own shape..."); the snapshots keep the PPE's own values.  Wall particles are left out: their
  *           PPE pressures near a waterline are not a fluid pressure (a dry sensor would read
  *           them).
- * wave:     free-surface elevation above the floor at the probe's (x, z): the highest fluid
- *           particle within R horizontally, plus l0 / 2 (the top of its cell); 0 when dry.
+ * wave:     free-surface elevation above the floor at the probe's (x, z): the top of the water
+ *           column among the fluid particles within R horizontally, stacked up from the floor
+ *           with gaps of at most 2 l0 (a drop or jet above a longer gap is no wave height: it read
+ *           0.49 m over a 0.1 m wave), plus l0 / 2 (the top of its cell); 0 when dry.
  * displacement: deflection of a structure at the probe point (filled in by the run from the
  *           coupling, couple_deflection_at).
  */
