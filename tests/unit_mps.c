@@ -954,8 +954,22 @@ static void ppe_structure(void)
     teardown(&sc);
 }
 
+/* mps.gamma_time: eq. 8's gamma = min(1, dt / tau), so the density error's relaxation rate
+ * gamma / dt is 1 / tau at any step; 0 keeps mps.gamma. */
+static void gamma_rule(void)
+{
+    mps_params p = {.gamma = 0.01};
+    int ok = mps_gamma(&p, 1e-4) == 0.01 && mps_gamma(&p, 1e-3) == 0.01;
+    p.gamma_time = 0.005;
+    double g1 = mps_gamma(&p, 1e-4), g2 = mps_gamma(&p, 1e-3), g3 = mps_gamma(&p, 0.01);
+    ok = ok && fabs(g1 / 1e-4 - 200) < 1e-9 && fabs(g2 / 1e-3 - 200) < 1e-9 && g3 == 1;
+    TL_CHECK(ok, "gamma_time: gamma / dt = 1 / tau at any step, at most 1; 0 keeps mps.gamma",
+             "gamma %g, %g, %g at dt = 1e-4, 1e-3, 1e-2 s (tau = 5 ms)", g1, g2, g3);
+}
+
 int main(void)
 {
+    gamma_rule();
     operator_forms();
     ppe_structure();
     lattice_continuum(2);
