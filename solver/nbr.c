@@ -47,9 +47,7 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
             hi[a] = v > hi[a] ? v : hi[a];
         }
     l->dim = dim;
-    l->h = h / NBR_SUB;
-    l->reach = NBR_SUB;
-    h = l->h;
+    l->h = h;
     size_t ncells = 1;
     for (int a = 0; a < 3; a++) {
         if (a >= dim || np == 0) {
@@ -89,24 +87,22 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
     return MF_OK;
 }
 
-/* Visit the rows of cells of the block (2 reach + 1)^dim around cell c: for each (z, y) row,
- * the particles of the cells x - reach .. x + reach are one slot range [j0_, j1_) of the cell
- * order.  body sees j0_ and j1_. */
-#define FOR_BLOCK_ROWS(l, c, body)                                                                 \
-    do {                                                                                           \
-        int R_ = (l)->reach, nx_ = (l)->ncell[0], ny_ = (l)->ncell[1], nz_ = (l)->ncell[2];       \
-        int cx_ = (c) % nx_, cy_ = ((c) / nx_) % ny_, cz_ = (c) / (nx_ * ny_);                     \
-        int xl_ = cx_ - R_ < 0 ? 0 : cx_ - R_, xh_ = cx_ + R_ >= nx_ ? nx_ - 1 : cx_ + R_;         \
-        int dz0_ = (l)->dim == 3 ? -R_ : 0, dz1_ = (l)->dim == 3 ? R_ : 0;                         \
-        for (int dz_ = dz0_; dz_ <= dz1_; dz_++)                                                   \
-            for (int dy_ = -R_; dy_ <= R_; dy_++) {                                                \
-                int y_ = cy_ + dy_, z_ = cz_ + dz_;                                                \
-                if (y_ < 0 || z_ < 0 || y_ >= ny_ || z_ >= nz_)                                    \
-                    continue;                                                                      \
-                int row_ = nx_ * (y_ + ny_ * z_);                                                  \
-                int j0_ = (l)->cell_start[row_ + xl_], j1_ = (l)->cell_start[row_ + xh_ + 1];      \
-                body;                                                                              \
-            }                                                                                      \
+/* Visit the cells of the 3^dim block around cell c: calls body for each cell index. */
+#define FOR_BLOCK(l, c, cc, body)                                                               \
+    do {                                                                                        \
+        int ci_[3] = {(c) % (l)->ncell[0], ((c) / (l)->ncell[0]) % (l)->ncell[1],                \
+                      (c) / ((l)->ncell[0] * (l)->ncell[1])};                                   \
+        int dz0_ = (l)->dim == 3 ? -1 : 0, dz1_ = (l)->dim == 3 ? 1 : 0;                        \
+        for (int dz_ = dz0_; dz_ <= dz1_; dz_++)                                                \
+            for (int dy_ = -1; dy_ <= 1; dy_++)                                                 \
+                for (int dx_ = -1; dx_ <= 1; dx_++) {                                           \
+                    int x_ = ci_[0] + dx_, y_ = ci_[1] + dy_, z_ = ci_[2] + dz_;                \
+                    if (x_ < 0 || y_ < 0 || z_ < 0 || x_ >= (l)->ncell[0] || y_ >= (l)->ncell[1] || \
+                        z_ >= (l)->ncell[2])                                                    \
+                        continue;                                                               \
+                    int cc = x_ + (l)->ncell[0] * (y_ + (l)->ncell[1] * z_);                    \
+                    body;                                                                       \
+                }                                                                               \
     } while (0)
 
 mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e)
@@ -124,8 +120,8 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         int cnt = 0;
         if (need[i]) {
             const double *xi = &x[3 * i];
-            FOR_BLOCK_ROWS(l, l->cell[i], {
-                for (int j = j0_; j < j1_; j++) {
+            FOR_BLOCK(l, l->cell[i], cc, {
+                for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
                     double d2 = 0;
                     for (int a = 0; a < dim; a++) {
                         double d = x[3 * j + a] - xi[a];
@@ -148,8 +144,8 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
             continue;
         nbr_off k = start[i];
         const double *xi = &x[3 * i];
-        FOR_BLOCK_ROWS(l, l->cell[i], {
-            for (int j = j0_; j < j1_; j++) {
+        FOR_BLOCK(l, l->cell[i], cc, {
+            for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
                 double d2 = 0;
                 for (int a = 0; a < dim; a++) {
                     double d = x[3 * j + a] - xi[a];
@@ -174,34 +170,12 @@ void nbr_near(const nbr_list *l, int np, const unsigned char *src, unsigned char
     for (int i = 0; i < np; i++)
         if (src[i])
             has[l->cell[i]] = 1;
-    /* a slot range per row: has[] marks slots (cells of the sorted order) */
-    unsigned char *hs = calloc((size_t)np + 1, 1);
-    if (!hs) {
-        free(has);
-        memset(out, 1, (size_t)np);
-        return;
-    }
-    for (int i = 0; i < np; i++)
-        hs[i] = has[l->cell[i]];
-    /* prefix counts over slots: a row range [j0, j1) holds a flagged cell iff the count grows */
-    int *pre = malloc(((size_t)np + 1) * sizeof *pre);
-    if (!pre) {
-        free(has);
-        free(hs);
-        memset(out, 1, (size_t)np);
-        return;
-    }
-    pre[0] = 0;
-    for (int i = 0; i < np; i++)
-        pre[i + 1] = pre[i] + hs[i];
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++) {
         int near = 0;
-        FOR_BLOCK_ROWS(l, l->cell[i], { near |= pre[j1_] > pre[j0_]; });
+        FOR_BLOCK(l, l->cell[i], cc, { near |= has[cc]; });
         out[i] = (unsigned char)near;
     }
-    free(hs);
-    free(pre);
     free(has);
 }
 

@@ -24,19 +24,14 @@ typedef struct nbr_list {
     int *idx;
     size_t cap;      /* capacity of idx */
     /* cell grid of the last build */
-    int dim, ncell[3], reach; /* reach: the block searched is (2 reach + 1)^dim cells */
-    double lo[3], h; /* grid origin and cell size (the sort's h / NBR_SUB), m */
+    int dim, ncell[3];
+    double lo[3], h; /* grid origin and cell size, m */
     int *cell_start; /* [ncells + 1] after sorting */
     int *cell;       /* [np] cell of each particle */
     size_t cell_cap, np_cap;
 } nbr_list;
 
-/* Cells are the search radius over NBR_SUB: the block of (2 NBR_SUB + 1)^dim cells around a
- * particle covers the radius with less excess volume than 3^dim cells of the full radius
- * (15.6 against 27 radius^3 in 3-D at 2: 1.7 times fewer candidate pairs). */
-#define NBR_SUB 2
-
-/* Cell-sort permutation of x[np][3] on a grid of cell size h / NBR_SUB (h: the search radius):
+/* Cell-sort permutation of x[np][3] on a grid of cell size h:
  * perm[k] = old index of the particle that goes to slot k.  Also fills the grid of l. */
 mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int *perm, mf_err *e);
 
@@ -44,8 +39,7 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
  * nbr_sort and applying perm).  Pairs with distance < cutoff, j != i, in cell-scan order. */
 mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e);
 
-/* Flag particles whose search block (the cells within the radius h of nbr_sort) holds a
- * particle with src[i]. */
+/* Flag particles within one cell (3^dim block) of a cell holding a particle with src[i]. */
 void nbr_near(const nbr_list *l, int np, const unsigned char *src, unsigned char *out);
 
 void nbr_release(nbr_list *l);
