@@ -55,12 +55,8 @@ STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 # the large-step scheme's preprocessor and solver settings (SCHEME = large)
-study_pre_scheme = $(if $(filter large,$(SCHEME)),--set mps.gamma_time=0.005 --set mps.shifting=0.02 \
-                   --set mps.collision_distance_wall=0.9)
-study_dt_max     = $(shell awk -v l=$(call study_spacing,$(1)) 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); \
-                   printf "%.2g", d < 2e-3 ? d : 2e-3 }')
-study_run_scheme = $(if $(filter large,$(SCHEME)),--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 \
-                   --set time.cfl_pressure=0.3 --set time.dt_max=$(call study_dt_max,$(1)))
+study_pre_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh pre))
+study_run_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh run $(call study_spacing,$(1))))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
 STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
                $(STUDY_DIR)/$(c)/impacts.done $(STUDY_DIR)/$(c)/wall.done)

@@ -22,12 +22,10 @@ mkdir -p "$OUT"
 CSV=$OUT/results.csv
 PERIOD=1.6312
 # the large-step scheme (docs/method.md section 1.6): gamma from the relaxation time, shifting
-LS="--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9"
-# its adaptive step: velocity Courant 0.2, the sum-form gradient's spring limit on the pressure
-# (time.cfl_pressure 0.3), no pressure-acceleration limit, and dt_max (dtmax L0) = 0.2 l0
-# sqrt(rho / (rho g H)) at the tank's still depth H = 0.093 m (about 0.21 l0 s/m), at most 2e-3 s
-ADAPT="--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.cfl_pressure=0.3"
-dtmax() { awk -v l="$1" 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); printf "%.2g", d < 2e-3 ? d : 2e-3 }'; }
+LS=$(sh scripts/large_step.sh pre)
+# its adaptive step (scripts/large_step.sh run L0: velocity Courant 0.2, the spring limit on the
+# pressure, no pressure-acceleration limit, dt_max from the spacing)
+large() { sh scripts/large_step.sh run "$1"; }
 
 echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,e_D,reps" >"$CSV"
 
@@ -93,10 +91,10 @@ for l0 in $SPE; do
     run $base-shipped-dt1e-4 tank2d 2 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t2s_$l0 --set time.end=$END2 $S0
     [ "$QUICK" = 1 ] || run $base-large-dt1e-4 tank2d 2 $l0 large fixed:1e-4 tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $S0
     run $base-large-dt1e-3 tank2d 2 $l0 large fixed:1e-3 tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 --set time.dt=1e-3 $S0
-    run $base-large-adaptive tank2d 2 $l0 large adaptive tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+    run $base-large-adaptive tank2d 2 $l0 large adaptive tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $(large $l0) $S0
     for tol in 1e-6 1e-4; do
         run $base-large-adaptive-ppe_tol=$tol tank2d 2 $l0 large adaptive tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 \
-            $ADAPT --set time.dt_max=$(dtmax $l0) --set mps.ppe_tol=$tol --set mps.ppe_fail_residual=$tol $S0
+            $(large $l0) --set mps.ppe_tol=$tol --set mps.ppe_fail_residual=$tol $S0
     done
     for v in large-dt1e-4 large-dt1e-3 large-adaptive large-adaptive-ppe_tol=1e-6 large-adaptive-ppe_tol=1e-4; do
         err $base-$v $base-shipped-dt1e-4
@@ -106,7 +104,7 @@ for l0 in $SPR; do
     for ramp in tanh none; do
         model t2r_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS
         run tank2d-l0=$l0-ramp=$ramp-large-adaptive-3periods tank2d 2 $l0 large adaptive $ramp "$THREADS" 1 t2r_$l0$ramp \
-            --set time.end=4.8936 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+            --set time.end=4.8936 $(large $l0) $S0
     done
 done
 
@@ -119,13 +117,13 @@ l0=0.02 base=tank3d-l0=0.02
 model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
 model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
 run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
-run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 err $base-large-adaptive $base-shipped-dt1e-4
 # thread scaling on a scene big enough to share (the 2-D column is not)
-[ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+[ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 for rl in 3.1 2.1; do
     model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS --set mps.re_laplacian=$rl
-    run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+    run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $(large $l0) $S0
     err $base-large-adaptive-re_lap=$rl $base-shipped-dt1e-4
 done
 if [ "$QUICK" != 1 ]; then
@@ -133,7 +131,7 @@ if [ "$QUICK" != 1 ]; then
     model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
     model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
     run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=0.4 $S0
-    run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$PERIOD $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+    run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$PERIOD $(large $l0) $S0
     err $base-large-adaptive $base-shipped-dt1e-4
 fi
 
@@ -143,7 +141,7 @@ l0=0.01
 model c2s cases/tank2d_e20.spec --set fluid.spacing=0.01
 model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
 run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0
-run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $ADAPT --set time.dt_max=$(dtmax $l0) $S0
+run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $(large $l0) $S0
 err tank2d-e20-l0=0.01-large-adaptive tank2d-e20-l0=0.01-shipped-dt1e-4
 
 $PY scripts/bench_report.py "$CSV" "$OUT" "$QUICK"

@@ -56,14 +56,14 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
                 if (dim == 3)
                     h2 += (X[2] - pos[2]) * (X[2] - pos[2]);
                 if (h2 < pr->radius * pr->radius) {
-                    if (X[1] > top)
-                        top = X[1];
                     if (h)
                         h[nh++] = X[1];
+                    else if (X[1] > top) /* no buffer (out of memory): the highest particle */
+                        top = X[1];
                 }
             }
         }
-        if (h) { /* without the buffer (out of memory): the highest particle on the line */
+        if (h) {
             top = column_top(h, nh, c->l0);
             free(h);
         }

@@ -14,7 +14,7 @@
 #    needs 65 corrections over three periods, the first at 1.86 s: docs/results.md).
 cd "$(dirname "$0")/.." && . tests/lib.sh
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
-LS="--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9"
+LS=$(sh scripts/large_step.sh pre)
 S="--threads 1 --quiet --set time.snapshot_interval=0 --set time.checkpoint_steps=0"
 
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hp.h5" -q
@@ -46,8 +46,7 @@ print("%s column at rest, dt = 5e-4 s, large-step scheme: sensor mean %.1f Pa ag
 EOF
 
 $BIN/mpsfem-pre cases/tank2d_rigid.spec -o "$TMP/t.h5" -q --set fluid.spacing=0.01 --set motion.ramp=none $LS
-$BIN/mpsfem-solver "$TMP/t.h5" -o "$TMP/t" $S --set time.end=3.2624 --set time.adaptive=yes --set time.cfl_accel=0 \
-    --set time.cfl_pressure=0.3 --set time.dt_max=2e-3 2>"$TMP/err" ||
+$BIN/mpsfem-solver "$TMP/t.h5" -o "$TMP/t" $S --set time.end=3.2624 $(sh scripts/large_step.sh run 0.01) 2>"$TMP/err" ||
     ko "2-D tank, l0 = 0.01 m, no ramp, adaptive large steps: run" "$(tail -1 "$TMP/err")"
 what="2-D tank, l0 = 0.01 m, no ramp, adaptive large steps, two periods: ok, 0 corrections, none escaped, dt up to 2e-3 s"
 [ "$(key "$TMP/t" status)" = ok ] && [ "$(key "$TMP/t" wall_corrections)" = 0 ] && [ "$(key "$TMP/t" escaped)" = 0 ] &&
