@@ -310,6 +310,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->gamma_time = real(s, mp, "gamma_time");
     c->surf_thr = real(s, mp, "surface_threshold");
     c->surf_beta = real(s, mp, "surface_beta");
+    c->surf_dense = real(s, mp, "surface_dense");
     c->grad = (int)real(s, mp, "gradient");
     c->clamp_neg = (int)real(s, mp, "clamp_negative");
     c->coll_dist = real(s, mp, "collision_distance");

@@ -169,6 +169,10 @@ static const spec_keydef KEYS[] = {
   "free surface when |F| > threshold |F|0 (eqs. 9-10)"},
  {"mps", "surface_beta", SPEC_REAL, "-", 0, 1, "0.97", NULL, 0,
   "also free surface when n < beta n0; 0: off"},
+ {"mps", "surface_dense", SPEC_REAL, "-", 0, 10, "0", NULL, 0,
+  "a particle with n >= surface_dense n0 is never free surface, whatever its |F| (a compressed particle has "
+  "all its neighbours: flagged by the asymmetry of eq. 10 it would get P = 0, and such a clump draws in the fluid "
+  "around it like a bubble of air); 0: off, the paper's rule"},
  {"mps", "gradient", SPEC_ENUM, "-", 0, 0, "sum", "sum|min", 0,
   "pressure gradient: sum = the paper's (P_j + P_i) form, minus the adjoint of the divergence: the projection cannot add kinetic energy; min = classic (P_j - P_min): not energy-stable, grows faster at smaller dt"},
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,

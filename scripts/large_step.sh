@@ -6,7 +6,7 @@
 #                            dt_max = 0.2 l0 sqrt(rho / (rho g H)) at the tanks' still depth
 #                            H = 0.093 m (the spring limit, about 0.21 l0 s/m), at most 2e-3 s
 case ${1-} in
-pre) echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9" ;;
+pre) echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1" ;;
 run)
     [ -n "${2-}" ] || { echo "large_step.sh: run needs the spacing L0 (m)" >&2; exit 2; }
     dt=$(awk -v l="$2" 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); printf "%.2g", d < 2e-3 ? d : 2e-3 }')

@@ -87,6 +87,7 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->gamma_time = c->gamma_time;
     p->surf_thr = c->surf_thr;
     p->beta = c->surf_beta;
+    p->surf_dense = c->surf_dense;
     p->coll_dist = c->coll_dist * m->l0;
     p->coll_e = c->coll_e;
     p->coll_wall = (c->coll_wall > 0 ? c->coll_wall : c->coll_dist) * m->l0;
@@ -445,7 +446,9 @@ static void collisions(mps_sys *s, double dt)
 }
 
 /* Number density n_i = sum_j W(r_ij, re_n) and the free-surface flag (eqs. 9-10):
- * |F_i| > thr |F|0, F_i = d/n0 sum_j (r_i - r_j)/|r_ij| W_ij, or n_i < beta n0.
+ * |F_i| > thr |F|0, F_i = d/n0 sum_j (r_i - r_j)/|r_ij| W_ij, or n_i < beta n0; with
+ * mps.surface_dense, never when n_i >= surface_dense n0 (a compressed particle: |F_i| grows with
+ * the weights of close pairs, so a clump reads as asymmetric, gets P = 0 and grows).
  * With shifting on, also the fluid's shift dr_i = -A l0^2 <grad C>_i, where
  * <grad C>_i = d/n0 sum_j (r_j - r_i)/|r_ij|^2 W_ij (eq. 4 applied to a uniform field: zero
  * on the perfect lattice, pointing to where neighbours crowd), and the unit outward normal
@@ -486,7 +489,8 @@ static void density_and_surface(mps_sys *s)
         double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]), f = dim / p->n0 * fn;
         /* no fluid or wall within re_n: a lone particle, nothing to solve for (its Laplacian
          * row could be empty) */
-        s->surf[i] = (p->beta > 0 && n < p->beta * p->n0) || f > p->surf_thr * p->F0 || !live;
+        s->surf[i] = (p->beta > 0 && n < p->beta * p->n0) ||
+                     (f > p->surf_thr * p->F0 && !(p->surf_dense > 0 && n >= p->surf_dense * p->n0)) || !live;
         if (p->shift > 0 && s->type[i] == PT_FLUID)
             for (int q = 0; q < 3; q++) {
                 s->ds[3 * i + q] = cs * G[q];

@@ -32,6 +32,7 @@ typedef struct mps_params {
     double rho, nu, g;            /* kg/m^3, m^2/s, m/s^2 */
     double gamma, surf_thr, beta; /* eq. 8 weight, eq. 10 threshold, number-density criterion */
     double gamma_time;            /* s: > 0: eq. 8's gamma = min(1, dt / gamma_time) each step */
+    double surf_dense;            /* > 0: n >= surf_dense n0 is never free surface (mps.surface_dense) */
     double coll_dist, coll_e;     /* m, - */
     double coll_wall;             /* m: the collision distance of fluid-wall pairs */
     double shift;                 /* particle shifting coefficient A (0: off) */

@@ -311,6 +311,48 @@ static void lone_particle(void)
     teardown(&sc);
 }
 
+/* mps.surface_dense: a clump in the bulk (four particles pushed to 0.35 l0 on one side of a
+ * fifth, n about twice n0) reads as asymmetric under eq. 10 and is flagged free surface, P = 0,
+ * with the paper's rule; with surface_dense = 1 the dense particle is solved and takes a
+ * positive pressure that drives the clump apart. */
+static void dense_clump(double dense)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, "mps.surface_dense=%g", dense);
+    char *sets[] = {"time.dt=1e-4", buf};
+    scene sc;
+    if (setup(&sc, "cases/hydrostatic2d.spec", 2, sets)) {
+        TL_CHECK(0, "dense clump: set up", "no scene");
+        return;
+    }
+    mps_sys *s = &sc.s;
+    double l0 = s->par.l0;
+    int i = nearest_fluid(s, 0.1, 0.05); /* in the bulk, far from walls and surface */
+    int id = s->id[i];
+    double xi = s->x[3 * i], yi = s->x[3 * i + 1];
+    for (int k = 0; k < 4; k++) { /* the four lattice neighbours at (+-l0, 0), (0, +-l0)... */
+        int j = nearest_fluid(s, xi + (k == 0) * l0 - (k == 1) * l0, yi + (k == 2) * l0 - (k == 3) * l0);
+        double a = (k - 1.5) * 0.35; /* ...moved into a fan of 0.35 l0 to the +x side of i */
+        s->x[3 * j] = xi + 0.35 * l0 * cos(a);
+        s->x[3 * j + 1] = yi + 0.35 * l0 * sin(a);
+    }
+    mps_step_stats st;
+    mf_err e;
+    mf_err_clear(&e);
+    int bad = mps_step(s, &sc.mo, 0, 1e-6, &st, &e);
+    int j = -1;
+    for (int k = 0; k < s->np; k++)
+        if (s->id[k] == id)
+            j = k;
+    double n = j >= 0 ? s->n[j] / s->par.n0 : NAN;
+    int ok = !bad && j >= 0 && n > 1.5 && (dense > 0 ? !s->surf[j] && s->p[j] > 0 : s->surf[j] && s->p[j] == 0);
+    TL_CHECK(ok,
+             dense > 0 ? "surface_dense = 1: a dense clump is solved (not free surface) and takes a positive pressure"
+                       : "the paper's surface rule flags a dense clump free surface (P = 0): what surface_dense fixes",
+             "step %d (%s), n/n0 %.2f, surface %d, P %g Pa", bad, e.msg, n, j >= 0 ? s->surf[j] : -1, j >= 0 ? s->p[j] : NAN);
+    teardown(&sc);
+}
+
 /* The probes' pressure is the one the momentum equation acts with: max(P, 0) under the
  * clamp; with the hydrostatic split R + max(P - R, 0), after a step has built R. */
 static void acting_pressure(void)
@@ -1024,6 +1066,8 @@ int main(void)
     wall_limit(1);
     wall_limit(0);
     lone_particle();
+    dense_clump(0);
+    dense_clump(1);
     acting_pressure();
     return tl_finish();
 }
