@@ -25,8 +25,9 @@
 #   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
 #   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
-#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall;
-#                the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s), about ten times faster  (shipped)
+#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall,
+#                surface_dense; the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s, 1e-3 s with
+#                elastic walls), about ten times faster  (shipped)
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
 #                VTK_EVERY-th of them (mpsfem-post vtk --from --to --every)   (all)
@@ -56,7 +57,8 @@ study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 # the large-step scheme's preprocessor and solver settings (SCHEME = large)
 study_pre_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh pre))
-study_run_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh run $(call study_spacing,$(1))))
+study_run_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh run $(call study_spacing,$(1)) \
+                   $(if $(findstring _e,$(1)),coupled)))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
 STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
                $(STUDY_DIR)/$(c)/impacts.done $(STUDY_DIR)/$(c)/wall.done)
