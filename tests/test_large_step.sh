@@ -3,15 +3,16 @@
 #    five times the paper's step, over 2 s: with the paper's scheme (fixed gamma = 0.01, no
 #    shifting) the run stops on particles leaving the tank (exit 1; measured at 1.34 s after 6,983
 #    wall-limit corrections): asserted, so the check below can fail; with the large-step scheme
-#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9) it must hold: status
+#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9, surface_dense 1) it must hold: status
 #    ok, to 2 s, no wall-limit correction, none escaped, the sensor's mean over 1..2 s within 3 %
 #    of rho g (h - y) (the fluid checks' bound).  (At 1e-3 s this column, deeper than the tank,
 #    is at the sum-form gradient's spring limit: docs/method.md 1.6.)
-#  - The rigid 2-D tank under roll at l0 = 0.01 m started without the ramp (the hard start), the
+#  - The rigid 2-D tank under roll at l0 = 0.007 m started without the ramp (the hard start), the
 #    large-step scheme at its adaptive step (velocity Courant 0.2, time.cfl_pressure 0.3, no
-#    pressure-acceleration limit, dt_max 2e-3 s), two roll periods: status ok, none escaped, no
-#    wall-limit correction, and the step reaching dt_max (without cfl_pressure the same run
-#    needs 65 corrections over three periods, the first at 1.86 s: docs/results.md).
+#    pressure-acceleration limit, dt_max 1.5e-3 s), three roll periods: status ok, none escaped,
+#    no wall-limit correction, and the step reaching dt_max.  Without mps.surface_dense the same
+#    run needs 2,182 corrections (dense clumps flagged free surface: docs/method.md 1.6 item 4);
+#    without cfl_pressure, at 0.01 m, 65 (docs/results.md).
 cd "$(dirname "$0")/.." && . tests/lib.sh
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
 LS=$(sh scripts/large_step.sh pre)
@@ -45,10 +46,10 @@ print("%s column at rest, dt = 5e-4 s, large-step scheme: sensor mean %.1f Pa ag
       % ("PASS" if abs(e) <= 0.03 else "FAIL", m, ref, 100 * e))
 EOF
 
-$BIN/mpsfem-pre cases/tank2d_rigid.spec -o "$TMP/t.h5" -q --set fluid.spacing=0.01 --set motion.ramp=none $LS
-$BIN/mpsfem-solver "$TMP/t.h5" -o "$TMP/t" $S --set time.end=3.2624 $(sh scripts/large_step.sh run 0.01) 2>"$TMP/err" ||
-    ko "2-D tank, l0 = 0.01 m, no ramp, adaptive large steps: run" "$(tail -1 "$TMP/err")"
-what="2-D tank, l0 = 0.01 m, no ramp, adaptive large steps, two periods: ok, 0 corrections, none escaped, dt up to 2e-3 s"
+$BIN/mpsfem-pre cases/tank2d_rigid.spec -o "$TMP/t.h5" -q --set fluid.spacing=0.007 --set motion.ramp=none $LS
+$BIN/mpsfem-solver "$TMP/t.h5" -o "$TMP/t" $S --set time.end=4.8936 $(sh scripts/large_step.sh run 0.007) 2>"$TMP/err" ||
+    ko "2-D tank, l0 = 0.007 m, no ramp, adaptive large steps: run" "$(tail -1 "$TMP/err")"
+what="2-D tank, l0 = 0.007 m, no ramp, adaptive large steps, three periods: ok, 0 corrections, none escaped, dt up to 1.5e-3 s"
 [ "$(key "$TMP/t" status)" = ok ] && [ "$(key "$TMP/t" wall_corrections)" = 0 ] && [ "$(key "$TMP/t" escaped)" = 0 ] &&
-    [ "$(key "$TMP/t" dt_max_s)" = 0.002 ] && ok "$what ($(key "$TMP/t" steps) steps)" ||
+    [ "$(key "$TMP/t" dt_max_s)" = 0.0015 ] && ok "$what ($(key "$TMP/t" steps) steps)" ||
     ko "$what" "status $(key "$TMP/t" status), $(key "$TMP/t" wall_corrections) corrections, $(key "$TMP/t" escaped) escaped, dt_max $(key "$TMP/t" dt_max_s)"
