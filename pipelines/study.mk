@@ -57,8 +57,9 @@ study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 # the large-step scheme's preprocessor and solver settings (SCHEME = large)
 study_pre_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh pre))
+# (a case whose spec has an elastic structure, a youngs_modulus, runs at the coupled cap)
 study_run_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh run $(call study_spacing,$(1)) \
-                   $(if $(findstring _e,$(1)),coupled)))
+                   $(if $(shell grep -l '^[[:space:]]*youngs_modulus' $(call study_spec,$(1)) 2>/dev/null),coupled)))
 STUDY_RUNS = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/run.done)
 STUDY_POST = $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/probes.csv $(STUDY_DIR)/$(c)/cycles.txt $(STUDY_DIR)/$(c)/vtk.done \
                $(STUDY_DIR)/$(c)/impacts.done $(STUDY_DIR)/$(c)/wall.done)
