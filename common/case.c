@@ -316,6 +316,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->coll_dist = real(s, mp, "collision_distance");
     c->coll_e = real(s, mp, "collision_restitution");
     c->coll_wall = real(s, mp, "collision_distance_wall");
+    c->coll_wall_all = (int)real(s, mp, "collision_wall_all");
     c->shift = real(s, mp, "shifting");
     c->wall_limit = (int)real(s, mp, "wall_limit");
     c->escape_limit = (int)real(s, mp, "escape_limit");

@@ -73,6 +73,7 @@ typedef struct mf_case {
     int dt_min_clamps;              /* adaptive steps allowed at dt_min below the CFL step */
     double re_n, re_lap, gamma, surf_thr, surf_beta, coll_dist, coll_e, shift, ppe_tol;
     double coll_wall;         /* l0: mps.collision_distance_wall; 0: collision_distance */
+    int coll_wall_all;        /* mps.collision_wall_all: coll_wall for every fluid particle */
     double gamma_time;        /* s: gamma = min(1, dt / gamma_time) when > 0 */
     double surf_dense;        /* -: never free surface at n >= surf_dense n0; 0: off */
     int grad, ppe_maxit, precond, clamp_neg, wall_limit, escape_limit;

@@ -194,6 +194,10 @@ static const spec_keydef KEYS[] = {
   "mps.surface_beta n0: a film, a jet, a drop); 0: mps.collision_distance.  The tank's inner surface lies half a "
   "spacing in front of its first wall layer, so at 0.5 such a particle meets a wall particle only once it has "
   "crossed that surface: a film or jet at P = 0 reaches the wall limit first"},
+ {"mps", "collision_wall_all", SPEC_BOOL, "-", 0, 1, "no", NULL, 0,
+  "yes: every fluid particle meets wall particles from mps.collision_distance_wall, not only those short of "
+  "neighbours (during an impact a bulk particle at the wall, its pressure above the wall's, is pushed across "
+  "the inner surface by its own pressure gradient)"},
  {"mps", "collision_restitution", SPEC_REAL, "-", 0, 1, "0.2", NULL, 0, "restitution of the collision model"},
  {"mps", "escape_limit", SPEC_INT, "-", 0, 1e9, "0", NULL, SPEC_RUNTIME,
   "particles that may leave the tank (beyond the escape box around the walls; they are then frozen and counted: "

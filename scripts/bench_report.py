@@ -64,7 +64,7 @@ def main(argv):
              "compare ratios within one report.\n" % (" QUICK=1" if quick else "", sh("date -u +%Y-%m-%d"), cpu,
                                                        os.cpu_count(), commit))
     L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
-             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`; docs/method.md section 1.6), at "
+             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`, `mps.surface_dense = 1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
              "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max 2e-3 s).  Errors "
              "(scripts/probe_error.py) are against the row named in `ref`, the shipped scheme at the paper's step: "
              "e_W the wave height at W (rms relative to its range), e_P the 10 ms window means of the pressure at "
@@ -95,11 +95,14 @@ def main(argv):
                 fmt(num(r, "dt_max_s")), fmt(num(r, "wall_s"), "%.1f")))
         L.append("")
     L.append("## The shipped defaults\n")
-    L.append("The shipped cases keep the paper's scheme at dt = 1e-4 s: it is the reference every error here is "
-             "measured against, and it holds the fluid at the spacings the study uses.  The large-step scheme lies on "
-             "the front (about ten times cheaper for errors of the size the two schemes differ by at the paper's "
-             "step, docs/results.md \"Large steps\"), but a default must hold at every spacing and start: it becomes "
-             "the shipped default once the robustness list above is clean at every spacing.\n")
+    L.append("The shipped cases keep the paper's scheme at dt = 1e-4 s: it is the paper's method and the reference "
+             "every error here is measured against.  The large-step scheme lies on the front (about ten times cheaper "
+             "for errors of the size the two schemes differ by at the paper's step, docs/results.md \"Large steps\") "
+             "and, with `mps.surface_dense`, holds the rigid 2-D tank at every spacing and start of the full sweep "
+             "(0.01-0.004 m, with and without the ramp: no correction, docs/results.md) and the rigid 3-D tank at "
+             "0.01 m; it is what `make study SCHEME=large` runs.  It does not replace the cases' keys: a scheme "
+             "change moves every validated number of the shipped cases (docs/results.md), and the elastic walls "
+             "need its 1e-3 s cap.\n")
 
     L.append("## Where the time goes (per cent of the run's wall time)\n")
     ph = ["time_neighbours_s", "time_explicit_s", "time_density_surface_s", "time_ppe_assembly_s", "time_ppe_solve_s",

@@ -91,6 +91,7 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->coll_dist = c->coll_dist * m->l0;
     p->coll_e = c->coll_e;
     p->coll_wall = (c->coll_wall > 0 ? c->coll_wall : c->coll_dist) * m->l0;
+    p->coll_wall_all = c->coll_wall_all;
     p->shift = c->shift;
     p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
@@ -372,7 +373,8 @@ static void explicit_accel(mps_sys *s)
 /* Inelastic collisions of pairs closer than coll_dist (a common MPS stabiliser; Jacobi
  * update from the velocities before the pass, so the result does not depend on order).  A
  * fluid particle short of neighbours (number density below surface_beta n0 at the positions
- * before the pass) meets wall particles from coll_wall (mps.collision_distance_wall). */
+ * before the pass), or every fluid particle with mps.collision_wall_all, meets wall particles
+ * from coll_wall (mps.collision_distance_wall). */
 static void collisions(mps_sys *s, double dt)
 {
     const mps_params *p = &s->par;
@@ -384,7 +386,9 @@ static void collisions(mps_sys *s, double dt)
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->np; i++) {
         double d[3] = {0, 0, 0}, r[3], cw = p->coll_dist;
-        if (s->type[i] == PT_FLUID && p->coll_wall != p->coll_dist) {
+        if (s->type[i] == PT_FLUID && p->coll_wall != p->coll_dist && p->coll_wall_all)
+            cw = p->coll_wall;
+        else if (s->type[i] == PT_FLUID && p->coll_wall != p->coll_dist) {
             /* a particle short of neighbours (n < surface_beta n0: a film, a jet, a drop)
              * collides with wall particles from coll_wall */
             double n = 0;

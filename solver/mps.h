@@ -35,6 +35,7 @@ typedef struct mps_params {
     double surf_dense;            /* > 0: n >= surf_dense n0 is never free surface (mps.surface_dense) */
     double coll_dist, coll_e;     /* m, - */
     double coll_wall;             /* m: the collision distance of fluid-wall pairs */
+    int coll_wall_all;            /* coll_wall for every fluid particle, not only those short of neighbours */
     double shift;                 /* particle shifting coefficient A (0: off) */
     double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */

@@ -353,6 +353,45 @@ static void dense_clump(double dense)
     teardown(&sc);
 }
 
+/* mps.collision_wall_all: a bulk particle of the bottom row, moved 0.2 l0 towards the floor
+ * (0.8 l0 from the wall particle below) and approaching it at 1 m/s, meets the floor from
+ * collision_distance_wall = 0.9 only with collision_wall_all: its approach is taken back with
+ * the restitution (over a 1e-6 s step, at P = 0, nothing else changes its speed); without, it
+ * keeps approaching (it has all its neighbours, so it is not a film). */
+static void wall_contact_all(int all)
+{
+    /* surface_threshold 0: every particle free surface, P = 0, so the pressure cannot stop
+     * the approach and the collision rule is seen alone */
+    char *sets[] = {"time.dt=1e-4", "mps.collision_distance_wall=0.9", "mps.surface_threshold=0",
+                    all ? "mps.collision_wall_all=yes" : "mps.collision_wall_all=no"};
+    scene sc;
+    if (setup(&sc, "cases/hydrostatic2d.spec", 4, sets)) {
+        TL_CHECK(0, "wall contact: set up", "no scene");
+        return;
+    }
+    mps_sys *s = &sc.s;
+    double l0 = s->par.l0;
+    int i = nearest_fluid(s, 0.1, 0.5 * l0);
+    int id = s->id[i];
+    s->x[3 * i + 1] -= 0.2 * l0;
+    s->v[3 * i + 1] = -1.0;
+    mps_step_stats st;
+    mf_err e;
+    mf_err_clear(&e);
+    int bad = mps_step(s, &sc.mo, 0, 1e-6, &st, &e);
+    int j = -1;
+    for (int k = 0; k < s->np; k++)
+        if (s->id[k] == id)
+            j = k;
+    double vy = j >= 0 ? s->v[3 * j + 1] : NAN;
+    int ok = !bad && j >= 0 && (all ? vy > 0 : vy < -0.99);
+    TL_CHECK(ok,
+             all ? "collision_wall_all: a bulk particle 0.8 l0 from the floor, approaching, bounces off it"
+                 : "without collision_wall_all the same bulk particle keeps approaching (only films meet walls early)",
+             "step %d (%s), v_y %g m/s", bad, e.msg, vy);
+    teardown(&sc);
+}
+
 /* The probes' pressure is the one the momentum equation acts with: max(P, 0) under the
  * clamp; with the hydrostatic split R + max(P - R, 0), after a step has built R. */
 static void acting_pressure(void)
@@ -1068,6 +1107,8 @@ int main(void)
     lone_particle();
     dense_clump(0);
     dense_clump(1);
+    wall_contact_all(0);
+    wall_contact_all(1);
     acting_pressure();
     return tl_finish();
 }
