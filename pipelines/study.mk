@@ -25,8 +25,8 @@
 #   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
 #   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
-#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall,
-#                surface_dense; the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s, 1e-3 s with
+#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall for
+#                every fluid particle, surface_dense; the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s, 1e-3 s with
 #                elastic walls), about ten times faster  (shipped)
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every

@@ -9,7 +9,7 @@
 #                            the staggered coupling lags the wall by one step, and at 2e-3 s the
 #                            walls' vibration grows (docs/results.md, "Large steps with elastic walls")
 case ${1-} in
-pre) echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1" ;;
+pre) echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1 --set mps.collision_wall_all=yes" ;;
 run)
     [ -n "${2-}" ] || { echo "large_step.sh: run needs the spacing L0 (m)" >&2; exit 2; }
     cap=2e-3; [ "${3-}" = coupled ] && cap=1e-3

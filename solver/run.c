@@ -855,7 +855,9 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         goto done;
     }
     if (o->resume && ckpt_spec_hash(resolved) != d.id.spec_hash) { /* a backstop for ckpt_resume_key_ok */
-        st = MF_ERR(e, MF_EINPUT, "the --set overrides change the spec of the run in %s: refused on --resume", o->rundir);
+        st = MF_ERR(e, MF_EINPUT, "the spec of the run in %s, resolved by this build, is not the one its checkpoints were "
+                                    "written with: the --set overrides change it, or this build has keys the run's build had not "
+                                    "(resume with the build that started the run): refused on --resume", o->rundir);
         goto done;
     }
     /* Every refusal (model, case, overrides, scene support, resume identity) is above: from

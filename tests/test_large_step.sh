@@ -3,7 +3,7 @@
 #    five times the paper's step, over 2 s: with the paper's scheme (fixed gamma = 0.01, no
 #    shifting) the run stops on particles leaving the tank (exit 1; measured at 1.34 s after 6,983
 #    wall-limit corrections): asserted, so the check below can fail; with the large-step scheme
-#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9, surface_dense 1) it must hold: status
+#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9 for all, surface_dense 1) it must hold: status
 #    ok, to 2 s, no wall-limit correction, none escaped, the sensor's mean over 1..2 s within 3 %
 #    of rho g (h - y) (the fluid checks' bound).  (At 1e-3 s this column, deeper than the tank,
 #    is at the sum-form gradient's spring limit: docs/method.md 1.6.)
