@@ -141,7 +141,7 @@ l0=0.01
 model c2s cases/tank2d_e20.spec --set fluid.spacing=0.01
 model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
 run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0
-run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $(large $l0) $S0
+run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $(sh scripts/large_step.sh run 0.01 coupled) $S0
 err tank2d-e20-l0=0.01-large-adaptive tank2d-e20-l0=0.01-shipped-dt1e-4
 
 $PY scripts/bench_report.py "$CSV" "$OUT" "$QUICK"
