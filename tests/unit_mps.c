@@ -285,6 +285,19 @@ static void wall_limit(int on)
     teardown(&sc);
 }
 
+/* One step of dt from t = 0; the slot particle id holds afterwards (the step may re-sort),
+ * -1 when none.  *bad: the step's status, its message in e. */
+static int step_find(scene *sc, double dt, int id, int *bad, mf_err *e)
+{
+    mps_step_stats st;
+    mf_err_clear(e);
+    *bad = mps_step(&sc->s, &sc->mo, 0, dt, &st, e);
+    for (int k = 0; k < sc->s.np; k++)
+        if (sc->s.id[k] == id)
+            return k;
+    return -1;
+}
+
 static void lone_particle(void)
 {
     char *sets[] = {"time.dt=1e-4"};
@@ -295,16 +308,10 @@ static void lone_particle(void)
     }
     mps_sys *s = &sc.s;
     int i = nearest_fluid(s, 0.1, 0.14);
-    double id = s->id[i];
+    int id = s->id[i];
     s->x[3 * i + 1] = 0.19; /* 4 cm above the column, nobody within re_n */
-    mps_step_stats st;
     mf_err e;
-    mf_err_clear(&e);
-    int bad = mps_step(s, &sc.mo, 0, 1e-4, &st, &e);
-    int j = -1;
-    for (int k = 0; k < s->np; k++)
-        if (s->id[k] == id)
-            j = k;
+    int bad, j = step_find(&sc, 1e-4, id, &bad, &e);
     TL_CHECK(!bad && j >= 0 && s->surf[j] && s->p[j] == 0 && isfinite(s->x[3 * j + 1]),
              "a lone fluid particle is a free-surface particle and the step stays finite",
              "step %d (%s), surface %d, P %g", bad, e.msg, j >= 0 ? s->surf[j] : -1, j >= 0 ? s->p[j] : NAN);
@@ -336,14 +343,8 @@ static void dense_clump(double dense)
         s->x[3 * j] = xi + 0.35 * l0 * cos(a);
         s->x[3 * j + 1] = yi + 0.35 * l0 * sin(a);
     }
-    mps_step_stats st;
     mf_err e;
-    mf_err_clear(&e);
-    int bad = mps_step(s, &sc.mo, 0, 1e-6, &st, &e);
-    int j = -1;
-    for (int k = 0; k < s->np; k++)
-        if (s->id[k] == id)
-            j = k;
+    int bad, j = step_find(&sc, 1e-6, id, &bad, &e);
     double n = j >= 0 ? s->n[j] / s->par.n0 : NAN;
     int ok = !bad && j >= 0 && n > 1.5 && (dense > 0 ? !s->surf[j] && s->p[j] > 0 : s->surf[j] && s->p[j] == 0);
     TL_CHECK(ok,
@@ -375,14 +376,8 @@ static void wall_contact_all(int all)
     int id = s->id[i];
     s->x[3 * i + 1] -= 0.2 * l0;
     s->v[3 * i + 1] = -1.0;
-    mps_step_stats st;
     mf_err e;
-    mf_err_clear(&e);
-    int bad = mps_step(s, &sc.mo, 0, 1e-6, &st, &e);
-    int j = -1;
-    for (int k = 0; k < s->np; k++)
-        if (s->id[k] == id)
-            j = k;
+    int bad, j = step_find(&sc, 1e-6, id, &bad, &e);
     double vy = j >= 0 ? s->v[3 * j + 1] : NAN;
     int ok = !bad && j >= 0 && (all ? vy > 0 : vy < -0.99);
     TL_CHECK(ok,
