@@ -62,6 +62,99 @@ unsigned long long ckpt_spec_hash(const char *text)
     return h;
 }
 
+/* One line of a spec text: [*l, *l + *len), *next the line after; blank and comment lines,
+ * section headers and key lines told apart (kind 0, 'h', 'k'); *a: the first non-blank. */
+static const char *spec_line(const char *l, size_t *len, const char **a, int *kind)
+{
+    const char *end = strchr(l, '\n');
+    *len = end ? (size_t)(end - l) : strlen(l);
+    const char *b = l;
+    while (b < l + *len && (*b == ' ' || *b == '\t'))
+        b++;
+    *a = b;
+    *kind = b == l + *len || *b == '#' ? 0 : *b == '[' ? 'h' : 'k';
+    return end ? end + 1 : l + *len;
+}
+
+/* Length of the key name at a (up to a blank or '='). */
+static size_t key_len(const char *a, const char *stop)
+{
+    const char *k = a;
+    while (k < stop && *k != ' ' && *k != '=' && *k != '\t')
+        k++;
+    return (size_t)(k - a);
+}
+
+/* Does text have the key (key, klen) in a section whose header line is (hdr, hlen)?  hdr NULL:
+ * is there such a header at all. */
+static int spec_has(const char *text, const char *hdr, size_t hlen, const char *key, size_t klen)
+{
+    const char *cur = NULL;
+    size_t clen = 0;
+    for (const char *l = text; l && *l;) {
+        size_t len;
+        const char *a;
+        int kind;
+        const char *next = spec_line(l, &len, &a, &kind);
+        size_t alen = (size_t)(l + len - a);
+        if (kind == 'h') {
+            cur = a, clen = alen;
+            if (!key && clen == hlen && !memcmp(cur, hdr, hlen))
+                return 1;
+        } else if (kind == 'k' && key && cur && clen == hlen && !memcmp(cur, hdr, hlen) &&
+                   key_len(a, l + len) == klen && !memcmp(a, key, klen))
+            return 1;
+        l = next;
+    }
+    return 0;
+}
+
+char *ckpt_spec_keep(const char *resolved, const char *prev, int *nnew)
+{
+    static const char MARK[] = "# not in the run's spec (a later key, at its default): ";
+    size_t cap = strlen(resolved) + 1, n = 0;
+    int extra = 0;
+    for (const char *l = resolved; *l;) { /* room for the marks */
+        size_t len;
+        const char *a;
+        int kind;
+        l = spec_line(l, &len, &a, &kind);
+        extra += kind != 0;
+    }
+    cap += (size_t)extra * sizeof MARK;
+    char *out = malloc(cap);
+    if (!out)
+        return NULL;
+    *nnew = 0;
+    const char *hdr = "";
+    size_t hlen = 0;
+    int hdr_new = 0;
+    for (const char *l = resolved; *l;) {
+        size_t len;
+        const char *a;
+        int kind;
+        const char *next = spec_line(l, &len, &a, &kind);
+        size_t alen = (size_t)(l + len - a);
+        int mark = 0;
+        if (kind == 'h') {
+            hdr = a, hlen = alen;
+            mark = hdr_new = !spec_has(prev, hdr, hlen, NULL, 0);
+        } else if (kind == 'k') {
+            mark = hdr_new || !spec_has(prev, hdr, hlen, a, key_len(a, l + len));
+            *nnew += mark;
+        }
+        if (mark) {
+            memcpy(out + n, MARK, sizeof MARK - 1);
+            n += sizeof MARK - 1;
+        }
+        memcpy(out + n, l, (size_t)(next - l));
+        n += (size_t)(next - l);
+        l = next;
+    }
+    out[n] = '\0';
+    return out;
+}
+
 int ckpt_resume_key_ok(const char *a)
 {
     if (strncmp(a, "time.", 5))
@@ -88,6 +181,7 @@ typedef struct rec {               /* the values of a checkpoint, in hash order 
     const char *spec;
     int nsstate;
     const double *sstate;
+    int ver;                       /* schema version: 5 hashes the wall-clock accounting too */
 } rec;
 
 static uint64_t rec_hash(const rec *r)
@@ -122,6 +216,11 @@ static uint64_t rec_hash(const rec *r)
     if (r->nsstate > 0) { /* a coupled run; rigid-tank checkpoints hash as before */
         h = h5_hash_mix(h, &r->nsstate, sizeof r->nsstate);
         h = h5_hash_mix(h, r->sstate, (size_t)r->nsstate * sizeof *r->sstate);
+    }
+    if (r->ver >= 5) {
+        h = h5_hash_mix(h, &s->wall_s, sizeof s->wall_s);
+        h = h5_hash_mix(h, s->twall, sizeof s->twall);
+        h = h5_hash_mix(h, &s->wall_known, sizeof s->wall_known);
     }
     return h;
 }
@@ -271,9 +370,11 @@ typedef struct field {
     const char *name;
     char kind; /* 'd' double, 'i' int, 'l' long long */
     size_t off;
+    int since; /* the schema version that added it (0: every version read) */
 } field;
 
-#define F(k, n, m) {n, k, offsetof(ckpt_state, m)}
+#define F(k, n, m) {n, k, offsetof(ckpt_state, m), 0}
+#define W(n, m) {n, 'd', offsetof(ckpt_state, m), 5}
 static const field FIELDS[] = {
     F('d', "t", t),
     F('d', "next_out", next_out),
@@ -301,8 +402,19 @@ static const field FIELDS[] = {
     F('d', "last_vmax", last.vmax),
     F('d', "last_amax", last.amax),
     F('d', "last_pmax", last.pmax),
+    W("wall_s", wall_s),
+    W("time_neighbours_s", twall[MPS_PHASE_NBR]),
+    W("time_explicit_s", twall[MPS_PHASE_EXPLICIT]),
+    W("time_density_surface_s", twall[MPS_PHASE_DENSITY]),
+    W("time_ppe_assembly_s", twall[MPS_PHASE_ASSEMBLE]),
+    W("time_ppe_solve_s", twall[MPS_PHASE_SOLVE]),
+    W("time_correction_s", twall[MPS_PHASE_CORRECT]),
+    W("time_coupling_s", twall[MPS_NPHASE]),
+    W("time_output_s", twall[MPS_NPHASE + 1]),
+    {"wall_complete", 'i', offsetof(ckpt_state, wall_known), 5},
 };
 #undef F
+#undef W
 
 /* ---- write ----------------------------------------------------------------------------- */
 
@@ -389,7 +501,7 @@ mf_status ckpt_write(const char *rundir, int keep, const ckpt_ident *id, const c
     rec r = {.id = id, .st = st, .dim = s->par.dim, .np = s->np, .nescaped = s->nescaped, .nprobe = pr->nprobe,
              .nsamples = pr->n, .x = s->x, .v = s->v, .p = s->p, .X0 = s->X0, .xb = s->xb, .type = s->type,
              .need = s->need, .pid = s->id, .sid = s->sid, .time = pr->time, .val = pr->val, .spec = spec_text,
-             .nsstate = nsstate, .sstate = sstate};
+             .nsstate = nsstate, .sstate = sstate, .ver = CKPT_SCHEMA_VERSION};
     hid_t f;
     h5_quiet();
     MF_CHECK(e, h5_create_tmp(path, tmp, sizeof tmp, &f, e)); /* in memory until h5_commit_sealed */
@@ -431,9 +543,9 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     if (h5_attr_get_string(f, ".", "schema", schema, sizeof schema, e) || strcmp(schema, CKPT_SCHEMA))
         return MF_ERR(e, MF_EINPUT, "not an mpsfem checkpoint (no schema \"%s\")", CKPT_SCHEMA);
     MF_CHECK(e, h5_attr_get_int(f, ".", "schema_version", &ver, 1, e));
-    if (ver != CKPT_SCHEMA_VERSION)
-        return MF_ERR(e, MF_EINPUT, "checkpoint schema version %d, this solver reads version %d", ver,
-                      CKPT_SCHEMA_VERSION);
+    if (ver < CKPT_SCHEMA_OLDEST || ver > CKPT_SCHEMA_VERSION)
+        return MF_ERR(e, MF_EINPUT, "checkpoint schema version %d, this solver reads versions %d to %d", ver,
+                      CKPT_SCHEMA_OLDEST, CKPT_SCHEMA_VERSION);
     MF_CHECK(e, h5_attr_get_string(f, ".", "case", d->id.case_name, sizeof d->id.case_name, e));
     MF_CHECK(e, h5_attr_get_string(f, ".", "model", d->id.model, sizeof d->id.model, e));
     MF_CHECK(e, h5_attr_get_hex(f, "model_hash", &d->id.model_hash, e));
@@ -450,6 +562,8 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     MF_CHECK(e, h5_get_string(f, "spec", &d->spec, e));
     for (size_t k = 0; k < sizeof FIELDS / sizeof *FIELDS; k++) {
         char *p = (char *)&d->st + FIELDS[k].off;
+        if (FIELDS[k].since > ver)
+            continue; /* not in this older file: zero (memset by ckpt_read) */
         if (FIELDS[k].kind == 'd')
             MF_CHECK(e, h5_attr_get_double(f, "state", FIELDS[k].name, (double *)p, 1, e));
         else if (FIELDS[k].kind == 'i')
@@ -517,7 +631,7 @@ static mf_status read_body(hid_t f, ckpt_data *d, mf_err *e)
     rec r = {.id = &d->id, .st = &d->st, .dim = d->dim, .np = d->np, .nescaped = d->nescaped, .nprobe = d->nprobe,
              .nsamples = d->nsamples, .x = d->x, .v = d->v, .p = d->p, .X0 = d->X0, .xb = d->xb, .type = d->type,
              .need = d->need, .pid = d->pid, .sid = d->sid, .time = d->time, .val = d->val, .spec = d->spec,
-             .nsstate = d->nsstate, .sstate = d->sstate};
+             .nsstate = d->nsstate, .sstate = d->sstate, .ver = ver};
     unsigned long long got = rec_hash(&r);
     if (got != want)
         return MF_ERR(e, MF_EIO, "record hash mismatch (stored %016llx, computed %016llx): corrupt", want, got);

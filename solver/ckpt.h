@@ -14,8 +14,9 @@
  * older ones deleted only after a successful write.  A checkpoint found unusable on resume is
  * renamed to ckpt_NNNNNNNNN.h5.corrupt (kept for inspection, never counted or pruned).
  *
- * HDF5 schema "mpsfem-checkpoint", version CKPT_SCHEMA_VERSION (3; 2 added wall_fixed and last_wall_fixed,
- *                     3 dt_clamped and ppe_relres_max, and the seal):
+ * HDF5 schema "mpsfem-checkpoint", version CKPT_SCHEMA_VERSION (5; 2 added wall_fixed and last_wall_fixed,
+ *                     3 dt_clamped and ppe_relres_max, and the seal, 4 the structures, 5 the wall-clock
+ *                     accounting; version 4 files are still read, their accounting as unknown):
  *   the first H5_SEAL_SIZE bytes: a user block with the file's length and a hash of every byte
  *                     after it (common/h5.h), checked before HDF5 parses anything, as the model's
  *                     (HDF5 1.10 reads out of bounds on some damaged metadata: tests/fuzz/
@@ -33,7 +34,14 @@
  *                     last_ppe_iter, last_nunknown, last_nsurface, last_rebuilt,
  *                     last_escaped_now, last_wall_fixed (int), last_ppe_relres, last_vmax (m/s),
  *                     last_amax (m/s^2), last_pmax (Pa): the previous step's mps_step_stats (drives
- *                     adaptive dt)
+ *                     adaptive dt);
+ *                     wall_s, time_neighbours_s, time_explicit_s, time_density_surface_s,
+ *                     time_ppe_assembly_s, time_ppe_solve_s, time_correction_s, time_coupling_s,
+ *                     time_output_s (double, s): the wall-clock time of the run up to this state,
+ *                     over every process that ran it (the summary's totals; not part of the
+ *                     trajectory, and the only values two identical runs write differently);
+ *                     wall_complete (int): 0 when a process before had no accounting to pass
+ *                     on (a run resumed from a version 4 file), wall_s then counts less
  *   /particles/       [np] in the solver's current slot order (not ID order):
  *                     position, velocity, X0, xb ([np][3] double: m, m/s, m tank frame, m at
  *                     the last neighbour build), pressure (double, Pa), type (int8),
@@ -57,8 +65,12 @@
 #include "runio.h"
 
 #define CKPT_SCHEMA "mpsfem-checkpoint"
-#define CKPT_SCHEMA_VERSION 4
+#define CKPT_SCHEMA_VERSION 5
+#define CKPT_SCHEMA_OLDEST 4 /* the oldest version ckpt_read accepts */
 #define CKPT_PATH_MAX 4096
+
+/* The phases of the wall-clock accounting: the fluid step's, the structures', the outputs'. */
+#define CKPT_NTIME (MPS_NPHASE + 2)
 
 /* What identifies the run a checkpoint belongs to. */
 typedef struct ckpt_ident {
@@ -80,6 +92,10 @@ typedef struct ckpt_state {
     long long wall_fixed;           /* wall-limit corrections so far */
     long long dt_clamped;           /* adaptive steps clamped up to dt_min so far */
     double ppe_relres_max;          /* the worst relative residual of a PPE solve so far */
+    /* wall-clock accounting, every process that ran the run so far (run.c's summary) */
+    double wall_s;                  /* s */
+    double twall[CKPT_NTIME];       /* s per phase: MPS_PHASE_*, then coupling, then output */
+    int wall_known;                 /* 0: the run passed through a version 4 file (no accounting) */
 } ckpt_state;
 
 /* A checkpoint read back and verified; owns its arrays. */
@@ -102,6 +118,15 @@ typedef struct ckpt_data {
 unsigned long long ckpt_spec_hash(const char *resolved);
 /* 1 when "section.key=value" sets a key that --resume accepts (the four above). */
 int ckpt_resume_key_ok(const char *assignment);
+
+/* The resolved spec of a resumed run, for its spec.txt: `resolved` (this build's, read from the
+ * run's spec.txt `prev`) with every key line that `prev` has not turned into a comment.  Such a
+ * key is one a later build added; it is at its default (--resume sets none, and the spec
+ * without it was read), and a key added to the suite defaults to the behaviour before it.  So
+ * the text hashes (ckpt_spec_hash) as the run's own spec when nothing else changed, and a
+ * build that only added keys resumes a run of an older one.  *nnew: how many were turned.
+ * malloc'd; NULL when out of memory. */
+char *ckpt_spec_keep(const char *resolved, const char *prev, int *nnew);
 
 /* RUNDIR/ckpt/ckpt_NNNNNNNNN.h5; returns the length needed, as snprintf. */
 int ckpt_path(char *buf, size_t n, const char *rundir, long long step);

@@ -35,8 +35,10 @@ typedef struct run_stats {
     long wall_fixed;             /* wall-limit corrections */
     long dt_clamped;             /* adaptive steps taken at time.dt_min below the CFL step */
     double wall0, last_warn, last_warn_ppe, last_warn_dt, last_warn_wall; /* wall clock of the last warning of each kind */
-    double tphase[MPS_NPHASE];   /* wall-clock seconds per phase of the fluid step, this process */
+    double tphase[MPS_NPHASE];   /* wall-clock seconds per phase of the fluid step */
     double tcouple, toutput;     /* the structural half of coupled steps; probes, snapshots, checkpoints */
+    double wall_prev;            /* wall-clock seconds of the processes before this one (a resumed run) */
+    int wall_known;              /* 0: resumed from a checkpoint without the accounting (schema 4) */
 } run_stats;
 
 /* Repeated warnings of one kind: the first, then at most one line per WARN_EVERY seconds of
@@ -106,23 +108,27 @@ static void fmt_eta(double s, char *buf, size_t n)
 static mf_status write_summary(const char *rundir, const char *status, const run_stats *rs, double t, int np, int nfluid,
                                int nescaped, const char *extra, mf_err *e)
 {
-    double wall = now() - rs->wall0;
+    /* wall_s and the time_* lines count every process of the run (a resumed run: the ones
+     * before too, up to the checkpoint each one's successor resumed from); particle_steps_per_s
+     * is steps over wall_s, so both cover the same work */
+    double wall_this = now() - rs->wall0, wall = rs->wall_prev + wall_this;
     char buf[8192];
     snprintf(buf, sizeof buf,
              "# mpsfem-solver run summary\n"
-             "status = %s\nsteps = %ld\nt_end_s = %.9g\nwall_s = %.3f\ndt_min_s = %.6g\ndt_max_s = %.6g\n"
+             "status = %s\nsteps = %ld\nt_end_s = %.9g\nwall_s = %.3f\nwall_s_this_process = %.3f\n"
+             "wall_s_complete = %s\ndt_min_s = %.6g\ndt_max_s = %.6g\n"
              "ppe_iter_mean = %.2f\nppe_iter_max = %d\nparticles = %d\nfluid_particles = %d\n"
              "particle_steps_per_s = %.6g\nfluid_particle_steps_per_s = %.6g\nescaped = %d\nwarnings = %d\n"
              "ppe_not_converged = %d\nppe_relres_max = %.6g\ndt_clamped = %ld\nneighbour_rebuilds = %ld\n"
              "wall_corrections = %ld\nthreads = %d\npeak_memory_mb = %.1f\n",
-             status, rs->steps, t, wall, rs->steps ? rs->dt_min : 0, rs->dt_max, rs->steps ? (double)rs->ppe_sum / rs->steps : 0,
+             status, rs->steps, t, wall, wall_this, rs->wall_known ? "yes" : "no", rs->steps ? rs->dt_min : 0, rs->dt_max, rs->steps ? (double)rs->ppe_sum / rs->steps : 0,
              rs->ppe_max, np, nfluid, wall > 0 ? np * (double)rs->steps / wall : 0,
              wall > 0 ? nfluid * (double)rs->steps / wall : 0, nescaped, rs->warnings, rs->ppe_warn, rs->ppe_relres_max,
              rs->dt_clamped, rs->rebuilds,
              rs->wall_fixed, omp_get_max_threads(), peak_mb());
     if (extra)
         snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "%s", extra);
-    /* where the wall time of this process went (a resumed run: since the resume) */
+    /* where the wall time went (every process, as wall_s) */
     snprintf(buf + strlen(buf), sizeof buf - strlen(buf),
              "time_neighbours_s = %.3f\ntime_explicit_s = %.3f\ntime_density_surface_s = %.3f\n"
              "time_ppe_assembly_s = %.3f\ntime_ppe_solve_s = %.3f\ntime_correction_s = %.3f\n"
@@ -177,6 +183,15 @@ static const char *signame(int sig)
     return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
+/* The wall-clock accounting of the processes before this one, from the checkpoint resumed. */
+static void wall_restore(run_stats *rs, const ckpt_state *k)
+{
+    rs->wall_prev = k->wall_s;
+    memcpy(rs->tphase, k->twall, sizeof rs->tphase);
+    rs->tcouple = k->twall[MPS_NPHASE], rs->toutput = k->twall[MPS_NPHASE + 1];
+    rs->wall_known = k->wall_known;
+}
+
 /* Write the checkpoint of the loop state at a step boundary, then probes.h5 from the same
  * history (so both always agree). */
 static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, const mps_sys *s, const runio_probes *pr,
@@ -188,7 +203,10 @@ static mf_status checkpoint(const run_opts *o, const mf_case *c, run_ctx *x, con
     ckpt_state k = {.t = t, .next_out = next_out, .next_snap = next_snap, .step = step, .snap = snap, .last = *last,
                     .steps = rs->steps, .rebuilds = rs->rebuilds, .ppe_sum = rs->ppe_sum, .dt_min = rs->dt_min,
                     .dt_max = rs->dt_max, .ppe_max = rs->ppe_max, .warnings = rs->warnings, .ppe_warn = rs->ppe_warn,
-                    .wall_fixed = rs->wall_fixed, .dt_clamped = rs->dt_clamped, .ppe_relres_max = rs->ppe_relres_max};
+                    .wall_fixed = rs->wall_fixed, .dt_clamped = rs->dt_clamped, .ppe_relres_max = rs->ppe_relres_max,
+                    .wall_s = rs->wall_prev + now() - rs->wall0, .wall_known = rs->wall_known};
+    memcpy(k.twall, rs->tphase, sizeof rs->tphase);
+    k.twall[MPS_NPHASE] = rs->tcouple, k.twall[MPS_NPHASE + 1] = rs->toutput;
     char path[CKPT_PATH_MAX + 64];
     MF_CHECK(e, ckpt_write(o->rundir, c->ckpt_keep, &x->id, &k, s, pr, sbuf, ns, x->spec_text, path, sizeof path, e));
     snprintf(x->rep->ckpt, sizeof x->rep->ckpt, "%s", path);
@@ -246,7 +264,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         pr.type[k] = c->probe[k].type;
         memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
     }
-    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .last_warn = -1e9, .last_warn_ppe = -1e9, .last_warn_dt = -1e9, .last_warn_wall = -1e9};
+    run_stats rs = {.dt_min = INFINITY, .wall0 = now(), .wall_known = 1, .last_warn = -1e9, .last_warn_ppe = -1e9, .last_warn_dt = -1e9, .last_warn_wall = -1e9};
     mps_step_stats last = {0};
     double t = 0, last_print = now(), tstart_wall = now();
     long step = 0;
@@ -269,6 +287,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.ppe_max = k->ppe_max, rs.warnings = k->warnings, rs.ppe_warn = k->ppe_warn;
         rs.wall_fixed = (long)k->wall_fixed;
         rs.dt_clamped = (long)k->dt_clamped, rs.ppe_relres_max = k->ppe_relres_max;
+        wall_restore(&rs, k);
         last_ckpt_step = step;
         if (!st) /* the history of the checkpoint replaces whatever was written after it */
             st = runio_write_probes(o->rundir, &pr, e);
@@ -531,7 +550,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         pr.type[k] = c->probe[k].type;
         memcpy(pr.pos[k], c->probe[k].pos, sizeof pr.pos[k]);
     }
-    run_stats rs = {.dt_min = c->dt, .dt_max = c->dt, .wall0 = now()};
+    run_stats rs = {.dt_min = c->dt, .dt_max = c->dt, .wall0 = now(), .wall_known = 1};
     double t = 0, next_out = 0, next_snap = 0, eps = 1e-9 * c->dt, last_print = now();
     long step = 0, last_ckpt_step = -1;
     int snap = 0, tty = isatty(2);
@@ -568,6 +587,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
             st = runio_probes_append(&pr, d->time[k], d->val + (size_t)k * (size_t)d->nprobe, e);
         t = d->st.t, step = (long)d->st.step, snap = d->st.snap, next_out = d->st.next_out, next_snap = d->st.next_snap;
         rs.steps = (long)d->st.steps, rs.warnings = d->st.warnings;
+        wall_restore(&rs, &d->st);
         last_ckpt_step = step;
         if (!st)
             st = runio_write_probes(o->rundir, &pr, e);
@@ -854,11 +874,26 @@ mf_status run_solver(const run_opts *o, run_report *rep_, mf_err *e)
         st = MF_ERR(e, MF_ENOMEM, "out of memory");
         goto done;
     }
-    if (o->resume && ckpt_spec_hash(resolved) != d.id.spec_hash) { /* a backstop for ckpt_resume_key_ok */
-        st = MF_ERR(e, MF_EINPUT, "the spec of the run in %s, resolved by this build, is not the one its checkpoints were "
-                                    "written with: the --set overrides change it, or this build has keys the run's build had not "
-                                    "(resume with the build that started the run): refused on --resume", o->rundir);
-        goto done;
+    if (o->resume) { /* keys a later build added stay out of the run's identity (ckpt_spec_keep) */
+        int nnew = 0;
+        char *kept = ckpt_spec_keep(resolved, prev, &nnew);
+        if (!kept) {
+            st = MF_ERR(e, MF_ENOMEM, "out of memory");
+            goto done;
+        }
+        free(resolved);
+        resolved = kept;
+        if (ckpt_spec_hash(resolved) != d.id.spec_hash) { /* a backstop for ckpt_resume_key_ok */
+            st = MF_ERR(e, MF_EINPUT, "the spec of the run in %s, resolved by this build, is not the one its checkpoints "
+                                        "were written with: the --set overrides change it, or this build reads its keys "
+                                        "differently (resume with the build that started the run): refused on --resume",
+                        o->rundir);
+            goto done;
+        }
+        if (nnew && !o->quiet)
+            fprintf(stderr, "mpsfem-solver: note: this build has %d key%s the run's spec has not; %s default "
+                            "(marked in %s/spec.txt)\n", nnew, nnew == 1 ? "" : "s", nnew == 1 ? "it takes its" : "each takes its",
+                    o->rundir);
     }
     /* Every refusal (model, case, overrides, scene support, resume identity) is above: from
      * here on the run folder is written (spec.txt; a fresh run clears the checkpoints and

@@ -3,14 +3,17 @@
  * RUNDIR/spec.txt      the resolved spec of the run (model spec + solver --set)
  * RUNDIR/probes.h5     probe histories (common/runio.h)
  * RUNDIR/snap/         particle snapshots (common/runio.h)
- * RUNDIR/summary.txt   "key = value" lines: status, steps, t_end_s, wall_s, dt_min_s, dt_max_s,
+ * RUNDIR/summary.txt   "key = value" lines: status, steps, t_end_s, wall_s (every process of
+ *                      the run, a resumed one's predecessors from the checkpoint),
+ *                      wall_s_this_process, wall_s_complete (no: resumed from a checkpoint
+ *                      without the accounting, schema 4), dt_min_s, dt_max_s,
  *                      ppe_iter_mean, ppe_iter_max, particles, fluid_particles,
  *                      particle_steps_per_s, fluid_particle_steps_per_s, escaped, warnings,
  *                      ppe_not_converged, neighbour_rebuilds, wall_corrections (fluid particles
  *                      put back on a wall surface by mps.wall_limit), threads; coupled runs
  *                      structure_<label>_wmax_m, _energy_J, _factorizations; the cost breakdown
  *                      time_{neighbours,explicit,density_surface,ppe_assembly,ppe_solve,
- *                      correction,coupling,output}_s (wall clock of this process); a failed run
+ *                      correction,coupling,output}_s (wall clock, every process, as wall_s); a failed run
  *                      also error (the message it stopped with, one line)
  * RUNDIR/ckpt/         checkpoints ckpt_NNNNNNNNN.h5 (solver/ckpt.h); --resume RUNDIR continues
  *                      from the newest valid one

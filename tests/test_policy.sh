@@ -64,7 +64,7 @@ set -- --threads 1 --quiet --set time.dt_min=3e-4 --set time.dt_min_clamps=10000
 $S "$TMP/db.h5" -o "$TMP/r1" "$@" --set time.end=0.15 2>"$TMP/err"; rc1=$?
 $S "$TMP/db.h5" -o "$TMP/r2" "$@" --set time.end=0.1 2>>"$TMP/err"; rc2=$?
 $S --resume "$TMP/r2" --threads 1 --quiet --set time.end=0.15 2>>"$TMP/err"; rc3=$?
-strip() { grep -Ev '^(wall_s|particle_steps_per_s|fluid_particle_steps_per_s|peak_memory_mb|time_[a-z_]*_s) ' "$1/summary.txt"; }
+strip() { grep -Ev '^(wall_s|wall_s_this_process|particle_steps_per_s|fluid_particle_steps_per_s|peak_memory_mb|time_[a-z_]*_s) ' "$1/summary.txt"; }
 [ $rc1$rc2$rc3 = 000 ] && [ "$(val dt_clamped "$TMP/r1")" -gt 0 ] && [ "$(val ppe_not_converged "$TMP/r1")" -gt 0 ] \
     && [ "$(strip "$TMP/r1")" = "$(strip "$TMP/r2")" ] \
     && ok "dt_clamped ($(val dt_clamped "$TMP/r1")) and ppe_not_converged ($(val ppe_not_converged "$TMP/r1")) survive --resume" \

@@ -40,8 +40,19 @@ grep -q '^dt_min_s = 0.0005$' "$TMP/db_ref/summary.txt" && ko "dam break: dt ada
 # the last steps are evened out: no sliver of a step at t_end (the density term scales as 1/dt^2)
 awk -F' = ' '$1 == "dt_min_s" { exit !($2 >= 1e-6) }' "$TMP/db_ref/summary.txt" && ok "dam break: no step below dt_min, the last one included" ||
     ko "dam break: no step below dt_min, the last one included" "$(grep dt_min_s "$TMP/db_ref/summary.txt")"
-run "$TMP/db_r" "$TMP/db.h5" $DB --set time.end=0.025 && resume "$TMP/db_r" --set time.end=0.05 &&
+run "$TMP/db_r" "$TMP/db.h5" $DB --set time.end=0.025 && cp "$TMP/db_r/summary.txt" "$TMP/db_r.first" &&
+    resume "$TMP/db_r" --set time.end=0.05 &&
     same "dam break: stopped at t = 0.025 s and resumed = uninterrupted" "$TMP/db_ref" "$TMP/db_r"
+# the summary's wall time counts both processes: the first one's, carried by the checkpoint, and
+# the resumed one's; particle_steps_per_s is over the same steps and time
+w1=$(awk -F' = ' '$1 == "wall_s" { print $2 }' "$TMP/db_r.first")
+awk -F' = ' -v w1="$w1" '{ v[$1] = $2 } END { prev = v["wall_s"] - v["wall_s_this_process"]
+    exit !(v["wall_s_complete"] == "yes" && prev > 0 && prev <= w1 + 1e-3 &&
+           v["particle_steps_per_s"] * v["wall_s"] > 0.999 * v["particles"] * v["steps"] &&
+           v["particle_steps_per_s"] * v["wall_s"] < 1.001 * v["particles"] * v["steps"]) }' "$TMP/db_r/summary.txt" &&
+    ok "dam break: the resumed summary's wall_s counts the first process too (from the checkpoint)" ||
+    ko "dam break: the resumed summary's wall_s counts the first process too (from the checkpoint)" \
+        "first process $w1 s; $(grep -E '^(wall_s|particle_steps_per_s|particles|steps) ' "$TMP/db_r/summary.txt" | tr '\n' ' ')"
 
 T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
 run "$TMP/t2_ref" "$TMP/t2.h5" $T2 && clean "rolling tank" "$TMP/t2_ref"

@@ -136,7 +136,7 @@ static uint64_t gen_hash(const gen *g)
     rec r = {.id = &g->id, .st = &g->st, .dim = g->dim, .np = g->np, .nescaped = g->nescaped, .nprobe = g->nprobe,
              .nsamples = g->nsamples, .x = &g->x[0][0], .v = &g->v[0][0], .p = g->p, .X0 = &g->X0[0][0],
              .xb = &g->xb[0][0], .type = g->type, .need = g->need, .pid = g->pid, .sid = g->sid, .time = g->time,
-             .val = g->val, .spec = SPEC_TEXT};
+             .val = g->val, .spec = SPEC_TEXT, .ver = CKPT_SCHEMA_VERSION};
     return rec_hash(&r);
 }
 
