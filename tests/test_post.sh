@@ -403,3 +403,22 @@ mkdir -p "$TMP/nowall/snap" && cp "$TMP/run3/snap/snap_000000.h5" "$TMP/nowall/s
     && ok "wall: missing run exit 3, impossible folder exit 3, bad option exit 2" || ko "wall errors" "rc $rc1 $rc2 $rc3"
 ! ls "$WR"/wall/*.tmp* >/dev/null 2>&1 && "$POST" wall --help | grep -q "^usage: mpsfem-post wall" && "$POST" --help | grep -q "^  wall RUNDIR" \
     && ok "wall: no temporary files left; --help, listed in mpsfem-post --help" || ko "wall --help" "no usage or tmp files"
+
+# ---- scripts/pressure_noise.py on synthetic records: an odd-even alternation of +-20 % about
+# 1 kPa reads lag1 near -1, noise near 20 %, peak / 10 ms peak 1.2; a smooth wave reads none
+mkdir -p "$TMP/pn_alt" "$TMP/pn_smooth"
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys, h5py, numpy
+t = numpy.arange(0, 2 * 1.6312 + 1e-9, 0.002)
+for name, v in (("pn_alt", 1000 + 200 * (-1.0) ** numpy.arange(len(t))), ("pn_smooth", 1000 + 500 * numpy.sin(2 * numpy.pi * t / 1.6312))):
+    with h5py.File(sys.argv[1] + "/" + name + "/probes.h5", "w") as f:
+        f["time"] = t
+        d = f.create_dataset("probes/P", data=v)
+        d.attrs["type"] = "pressure"
+        d.attrs["index"] = numpy.array([0], dtype="i4")
+PY
+out=$(/usr/bin/python3 scripts/pressure_noise.py "$TMP/pn_alt" "$TMP/pn_smooth" 2>&1)
+echo "$out" | awk -F'|' '$3 ~ /P/ && $2 ~ /pn_alt/ && $4 == " 1 " { ok = ($7 > 1.19 && $7 < 1.21 && $8 > 19 && $8 < 21 && $11 < -0.9) }
+    $3 ~ /P/ && $2 ~ /pn_smooth/ && $4 == " 1 " { sm = ($8 < 1 && $11 > 0.5 && $10 < 1) } END { exit !(ok && sm) }' &&
+    ok "pressure_noise.py: an odd-even alternation reads lag1 < -0.9, noise 20 %, ratio 1.2; a smooth wave none" ||
+    ko "pressure_noise.py on synthetic records" "$out"

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""pressure_noise.py - how noisy a run's pressure sensors are (issue 16, "The pressure an engineer
+reads").  For every pressure probe of each RUNDIR/probes.h5 and every whole roll period:
+
+  peak     the largest sample, Pa
+  win      the largest 10 ms centred running mean (trapezoidal, so an alternation from sample to
+           sample cancels in it: the impact peak that single samples do not move; the window
+           is a case-independent physical time), Pa
+  ratio    peak / win: how far one sample stands above the impact
+  noise    rms of (sample - running mean) over the period, % of win (the record's first and
+           last 5 ms, where the window is cut, are left out of every figure)
+  spikes   samples above twice the running mean and above win / 2 (isolated excursions)
+and over the whole record hf, the share of the signal's variance above 50 Hz (periodogram of
+the samples minus their mean; the impacts' own content lies below: a 10 ms rise is 50 Hz), and
+lag1, the correlation of consecutive residuals (sample - running mean): near -1 the pressure
+alternates from one sample to the next (with one sample per step, an odd-even mode in time).
+
+Usage: pressure_noise.py [--period T] [--window S] [--probe NAME] RUNDIR...
+(T 1.6312 s, the shipped roll; S 0.01 s).  Prints one table; exit 2 on bad usage."""
+import sys
+
+import h5py
+import numpy
+
+
+def running_mean(v, h):
+    """centred running mean over 2 h sample intervals: the trapezoidal rule over the 2 h + 1
+    samples i - h .. i + h (half weights at the two ends, so a sample-to-sample alternation
+    cancels exactly); NaN within h samples of the record's ends, where the window is cut"""
+    n = len(v)
+    c = numpy.concatenate(([0.0], numpy.cumsum(v)))
+    i = numpy.arange(n)
+    m = numpy.full(n, numpy.nan)
+    k = i[(i >= h) & (i + h < n)]
+    m[k] = (c[k + h + 1] - c[k - h] - 0.5 * (v[k - h] + v[k + h])) / (2 * h)
+    return m
+
+
+def stats(t, v, period, window):
+    dt = float(numpy.median(numpy.diff(t)))
+    m = running_mean(v, max(1, int(round(window / (2 * dt)))))
+    rows = []
+    for c in range(int(t[-1] / period + 1e-3)):  # the last sample may fall a step short of k T
+        sel = (t >= c * period) & (t < (c + 1) * period) & numpy.isfinite(m)
+        pk, win = v[sel].max(), m[sel].max()
+        res = v[sel] - m[sel]
+        noise = 100 * numpy.sqrt(numpy.mean(res * res)) / win if win > 0 else float("nan")
+        spikes = int(numpy.sum((v[sel] > 2 * m[sel]) & (v[sel] > 0.5 * win)))
+        rows.append((c + 1, pk, win, pk / win if win > 0 else float("nan"), noise, spikes))
+    x = v - v.mean()
+    p = numpy.abs(numpy.fft.rfft(x)) ** 2
+    f = numpy.fft.rfftfreq(len(x), dt)
+    hf = 100 * p[f > 50].sum() / p[1:].sum() if p[1:].sum() > 0 else float("nan")
+    r = (v - m)[numpy.isfinite(m)]
+    lag1 = float(numpy.corrcoef(r[:-1], r[1:])[0, 1]) if r.std() > 0 else float("nan")
+    return dt, rows, hf, lag1
+
+
+def main(argv):
+    period, window, only, runs = 1.6312, 0.01, None, []
+    a = iter(argv[1:])
+    try:
+        for x in a:
+            if x == "--period":
+                period = float(next(a))
+            elif x == "--window":
+                window = float(next(a))
+            elif x == "--probe":
+                only = next(a)
+            elif x.startswith("-"):
+                raise ValueError(x)
+            else:
+                runs.append(x)
+    except (StopIteration, ValueError):
+        runs = []
+    if not runs:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    print("| run | probe | cycle | peak Pa | 10 ms peak Pa | ratio | noise % | spikes | hf % | lag1 | sample ms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in runs:
+        with h5py.File(r + "/probes.h5", "r") as f:
+            t = f["time"][:]
+            for name, d in f["probes"].items():
+                ty = d.attrs["type"]
+                ty = ty.decode() if isinstance(ty, bytes) else str(ty)
+                if ty != "pressure" or (only and name != only):
+                    continue
+                dt, rows, hf, lag1 = stats(t, d[:], period, window)
+                for k, (c, pk, win, ratio, noise, spikes) in enumerate(rows):
+                    print("| %s | %s | %d | %.0f | %.0f | %.2f | %.1f | %d | %s | %s | %s |" % (
+                        r, name, c, pk, win, ratio, noise, spikes, "%.1f" % hf if k == 0 else "",
+                        "%.2f" % lag1 if k == 0 else "", "%.2g" % (1e3 * dt) if k == 0 else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
