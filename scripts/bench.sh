@@ -135,6 +135,16 @@ if [ "$QUICK" != 1 ]; then
     err $base-large-adaptive $base-shipped-dt1e-4
 fi
 
+# ---- cost against the particle count, and threads, on the rigid 3-D tank's first 0.4 s (the
+# large-step scheme at its adaptive step): l0 = 0.02 / 0.01 / 0.007 / 0.005 m (QUICK: 0.02 and
+# 0.01), and the 0.01 m run on one thread too (a scene big enough to share)
+if [ "$QUICK" = 1 ]; then SPN="0.02 0.01"; else SPN="0.02 0.01 0.007 0.005"; fi
+for l0 in $SPN; do
+    model t3n_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+    run tank3d-scaling-l0=$l0 tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3n_$l0 --set time.end=0.4 $(large $l0) $S0
+done
+[ "$THREADS" -gt 1 ] && run tank3d-scaling-l0=0.01-1thread tank3d 3 0.01 large adaptive tanh 1 1 t3n_0.01 --set time.end=0.4 $(large 0.01) $S0
+
 # ---- a coupled tank: the 2-D strip at E = 20 MPa (errors: the wall's deflection at A-F) ----
 if [ "$QUICK" = 1 ]; then END4=0.8; else END4=$PERIOD; fi
 l0=0.01
@@ -143,6 +153,10 @@ model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
 run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0
 run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $(sh scripts/large_step.sh run 0.01 coupled) $S0
 err tank2d-e20-l0=0.01-large-adaptive tank2d-e20-l0=0.01-shipped-dt1e-4
+
+# ---- what two threads can gain on this machine at all (the ceiling of the thread rows) ----
+${CC:-gcc} -std=c11 -O2 -fopenmp scripts/omp_ceiling.c -o "$T/omp_ceiling" && "$T/omp_ceiling" >"$OUT/ceiling.txt" 2>/dev/null ||
+    echo "# omp_ceiling did not run" >"$OUT/ceiling.txt"
 
 $PY scripts/bench_report.py "$CSV" "$OUT" "$QUICK"
 echo "bench: $CSV, $OUT/report.md" >&2

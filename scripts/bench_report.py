@@ -132,7 +132,8 @@ def main(argv):
              "figure is a lower bound).\n")
 
     pairs = [("hydrostatic2d-1thread", "hydrostatic2d-2threads", "the 2-D hydrostatic column"),
-             ("tank3d-l0=0.02-large-adaptive-1thread", "tank3d-l0=0.02-large-adaptive", "the rigid 3-D tank at l0 = 0.02 m")]
+             ("tank3d-l0=0.02-large-adaptive-1thread", "tank3d-l0=0.02-large-adaptive", "the rigid 3-D tank at l0 = 0.02 m"),
+             ("tank3d-scaling-l0=0.01-1thread", "tank3d-scaling-l0=0.01", "the rigid 3-D tank at l0 = 0.01 m, first 0.4 s")]
     tl = []
     for a, b, what in pairs:
         ra = [r for r in rows if r["name"] == a]
@@ -141,10 +142,46 @@ def main(argv):
             tl.append("- %s (%s particles): %s threads %.2f times faster than 1 (%s s against %s s)" % (
                 what, ra[0]["particles"], rb[0]["threads"], num(ra[0], "wall_s") / num(rb[0], "wall_s"),
                 rb[0]["wall_s"], ra[0]["wall_s"]))
+    try:  # scripts/omp_ceiling.c, run by bench.sh: the speedup two threads give simple kernels here
+        ce = [l.split() for l in open(os.path.join(out, "ceiling.txt")) if l.strip() and not l.startswith("#")]
+        if ce:
+            tl.append("- the machine itself (scripts/omp_ceiling.c, medians of 7): 2 threads %s times faster than 1; "
+                      "compute: a multiply-add chain without memory traffic; stream: the triad over 3 x 64 MB; gather: "
+                      "a CSR product over a 64^3 lattice with the 4.0-l0 sphere as its stencil, the solver's access "
+                      "pattern.  The solver cannot scale beyond what its loops' kind gets here" %
+                      ", ".join("%s %s" % (c[0], c[3]) for c in ce))
+    except OSError:
+        pass
     if tl:
         L.append("## Threads\n")
         L += tl
         L.append("")
+
+    # cost against the particle count: log-log slopes between consecutive spacings
+    sc = sorted([r for r in rows if r["name"].startswith("tank3d-scaling-l0=") and not r["name"].endswith("thread")
+                 and r["status"] == "ok"], key=lambda r: num(r, "particles"))
+    if len(sc) >= 2:
+        import math
+        L.append("## Cost against the particle count\n")
+        L.append("The rigid 3-D tank's first 0.4 s, the large-step scheme at its adaptive step.  The cost of a simulated "
+                 "second is the cost of a step times the steps: at a step bound by the velocity Courant number and the "
+                 "spring limit (both proportional to l0), the steps of a simulated second grow as N^(1/3) once dt_max "
+                 "falls below its 2e-3 s cap (l0 < 0.0095 m), so cost per simulated second grows at least as N^(4/3) "
+                 "there even when a step's cost per particle stays constant.  Both slopes are given.\n")
+        L.append("| l0 m | particles N | steps | PPE it | wall s | s per simulated s | us per particle-step | slope of s per simulated s | slope of s per step |")
+        L.append("|---|---|---|---|---|---|---|---|---|")
+        prev = None
+        for r in sc:
+            n, w, st, te = num(r, "particles"), num(r, "wall_s"), num(r, "steps"), num(r, "t_end_s")
+            cps, cst = w / te, w / st
+            sl = ("%.2f" % (math.log(cps / prev[0]) / math.log(n / prev[2])), "%.2f" % (math.log(cst / prev[1]) / math.log(n / prev[2]))) if prev else ("", "")
+            L.append("| %s | %d | %d | %s | %.1f | %.1f | %.2f | %s | %s |" % (r["l0_m"], n, st, r["ppe_iter_mean"], w, cps,
+                                                                         1e6 * w / (n * st), sl[0], sl[1]))
+            prev = (cps, cst, n)
+        a, b = sc[0], sc[-1]
+        L.append("\nOver the whole range: cost per simulated second as N^%.2f, cost per step as N^%.2f.\n" % (
+            math.log((num(b, "wall_s") / num(b, "t_end_s")) / (num(a, "wall_s") / num(a, "t_end_s"))) / math.log(num(b, "particles") / num(a, "particles")),
+            math.log((num(b, "wall_s") / num(b, "steps")) / (num(a, "wall_s") / num(a, "steps"))) / math.log(num(b, "particles") / num(a, "particles"))))
 
     # the error-against-cost plot
     pts = [(num(r, "wall_s"), err_of(r), r["name"], i in front) for i, r in enumerate(rows)]
