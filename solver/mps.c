@@ -240,45 +240,15 @@ static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
     memcpy(a, tmp, (size_t)np);
 }
 
-/* The short list: the pairs of the Verlet list closer than re_n + skin at the build
- * positions, in the same order.  In 3-D with re_lap = 4 l0 it is about 7 times shorter. */
-static mf_status short_list(mps_sys *s, mf_err *e)
+/* The Verlet lists at positions x (the build positions) and, in the same scan, the short list:
+ * the pairs closer than re_n + skin, in the same order.  In 3-D with re_lap = 4 l0 it is about
+ * 7 times shorter. */
+static mf_status build_lists(mps_sys *s, const double *x, double cutoff, mf_err *e)
 {
-    const mps_params *p = &s->par;
-    const nbr_off *st = s->nl.start;
-    const int *nb = s->nl.idx, np = s->np, dim = p->dim;
-    double cut = p->re_n + p->skin;
-    nbr_off *ss = realloc(s->sstart, ((size_t)np + 1) * sizeof *ss);
-    if (!ss)
-        return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
-    s->sstart = ss;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        int cnt = 0;
-        double r[3];
-        for (nbr_off k = st[i]; k < st[i + 1]; k++)
-            cnt += dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut;
-        ss[i + 1] = cnt;
-    }
-    nbr_off npair = nbr_offsets(ss, np);
-    if ((size_t)npair + 1 > s->scap) {
-        size_t cap = (size_t)npair * 5 / 4 + 64;
-        int *q = realloc(s->sidx, cap * sizeof *q);
-        if (!q)
-            return MF_ERR(e, MF_ENOMEM, "out of memory for %lld short neighbour pairs", (long long)npair);
-        s->sidx = q;
-        s->scap = cap;
-    }
-    int *si = s->sidx;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        nbr_off kk = ss[i];
-        double r[3];
-        for (nbr_off k = st[i]; k < st[i + 1]; k++)
-            if (dist(&s->xb[3 * i], &s->xb[3 * nb[k]], dim, r) < cut)
-                si[kk++] = nb[k];
-    }
-    return MF_OK;
+    nbr_short sh = {.cutoff = s->par.re_n + s->par.skin, .start = s->sstart, .idx = s->sidx, .cap = s->scap};
+    mf_status st = nbr_build(&s->nl, s->np, x, s->need, cutoff, &sh, e);
+    s->sstart = sh.start, s->sidx = sh.idx, s->scap = sh.cap;
+    return st;
 }
 
 /* Sort by cell, then build lists for fluid and for the walls fluid can reach. */
@@ -304,9 +274,8 @@ static mf_status rebuild(mps_sys *s, mf_err *e)
     nbr_near(&s->nl, np, fluid, s->need);
     for (int i = 0; i < np; i++)
         s->need[i] = s->type[i] == PT_FLUID || (s->type[i] == PT_WALL && s->need[i]);
-    MF_CHECK(e, nbr_build(&s->nl, np, s->x, s->need, cutoff, e));
+    MF_CHECK(e, build_lists(s, s->x, cutoff, e));
     memcpy(s->xb, s->x, (size_t)np * 3 * sizeof *s->x);
-    MF_CHECK(e, short_list(s, e));
     s->built = 1;
     return MF_OK;
 }
@@ -320,8 +289,7 @@ mf_status mps_relist(mps_sys *s, mf_err *e)
         if (s->perm[k] != k)
             return MF_ERR(e, MF_EINPUT, "restored particles are not in the cell order of their last neighbour build "
                                         "(slot %d): not a state written by a checkpoint", k);
-    MF_CHECK(e, nbr_build(&s->nl, s->np, s->xb, s->need, cutoff, e));
-    MF_CHECK(e, short_list(s, e));
+    MF_CHECK(e, build_lists(s, s->xb, cutoff, e));
     s->built = 1;
     return MF_OK;
 }

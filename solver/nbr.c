@@ -105,56 +105,113 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
                 }                                                                               \
     } while (0)
 
-mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e)
+/* One thread's share of a build: the lists of slots [i0, i1), in slot order. */
+typedef struct nbr_part {
+    int i0, i1;
+    int *a, *b;        /* the long and the short lists of the share */
+    size_t na, nb, capa, capb;
+    int oom;
+} nbr_part;
+
+#ifdef _OPENMP
+#include <omp.h>
+#define NBR_MAXT() omp_get_max_threads()
+#define NBR_T() omp_get_num_threads()
+#define NBR_ID() omp_get_thread_num()
+#else
+#define NBR_MAXT() 1
+#define NBR_T() 1
+#define NBR_ID() 0
+#endif
+
+static int push(int **a, size_t *n, size_t *cap, int v)
+{
+    if (*n == *cap && grow((void **)a, cap, *n + 1, sizeof **a))
+        return -1;
+    (*a)[(*n)++] = v;
+    return 0;
+}
+
+mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, nbr_short *sh,
+                    mf_err *e)
 {
     nbr_off *start = realloc(l->start, ((size_t)np + 1) * sizeof *start);
     if (!start)
         return MF_ERR(e, MF_ENOMEM, "out of memory for neighbour lists");
     l->start = start;
     l->np = np;
-    double c2 = cutoff * cutoff;
-    int dim = l->dim;
-    /* pass 1: counts */
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        int cnt = 0;
-        if (need[i]) {
-            const double *xi = &x[3 * i];
-            FOR_BLOCK(l, l->cell[i], cc, {
-                for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
-                    double d2 = 0;
-                    for (int a = 0; a < dim; a++) {
-                        double d = x[3 * j + a] - xi[a];
-                        d2 += d * d;
-                    }
-                    cnt += j != i && d2 < c2;
-                }
-            });
-        }
-        start[i + 1] = cnt;
+    nbr_off *sst = NULL;
+    if (sh) {
+        if (!(sst = realloc(sh->start, ((size_t)np + 1) * sizeof *sst)))
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the short neighbour lists");
+        sh->start = sst;
     }
-    nbr_off npair = nbr_offsets(start, np);
+    int maxt = NBR_MAXT();
+    if (maxt > l->npart) {
+        nbr_part *q = realloc(l->part, (size_t)maxt * sizeof *q);
+        if (!q)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for neighbour lists");
+        memset(q + l->npart, 0, (size_t)(maxt - l->npart) * sizeof *q);
+        l->part = q;
+        l->npart = maxt;
+    }
+    double c2 = cutoff * cutoff, sc = sh ? sh->cutoff : 0;
+    int dim = l->dim, nt = 1;
+    /* One scan: each thread lists a contiguous share of slots into its own buffers (counts into
+     * start[i + 1]); the shares are then placed one after the other.  Every list, and so the
+     * result, is the same for any thread count.  A pair goes to the short list when its
+     * distance, sqrt(d2) as mps.c's dist() computes it, is below sh->cutoff. */
+#pragma omp parallel
+    {
+        int T = NBR_T(), t = NBR_ID();
+        nbr_part *pt = &l->part[t];
+#pragma omp single
+        nt = T;
+        pt->i0 = (int)((long long)np * t / T), pt->i1 = (int)((long long)np * (t + 1) / T);
+        pt->na = pt->nb = 0, pt->oom = 0;
+        for (int i = pt->i0; i < pt->i1; i++) {
+            nbr_off cnt = 0, scnt = 0;
+            if (need[i]) {
+                const double *xi = &x[3 * i];
+                FOR_BLOCK(l, l->cell[i], cc, {
+                    for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
+                        double d2 = 0;
+                        for (int a = 0; a < dim; a++) {
+                            double d = x[3 * j + a] - xi[a];
+                            d2 += d * d;
+                        }
+                        if (j == i || !(d2 < c2))
+                            continue;
+                        pt->oom |= push(&pt->a, &pt->na, &pt->capa, j);
+                        cnt++;
+                        if (sh && sqrt(d2) < sc) {
+                            pt->oom |= push(&pt->b, &pt->nb, &pt->capb, j);
+                            scnt++;
+                        }
+                    }
+                });
+            }
+            start[i + 1] = cnt;
+            if (sh)
+                sst[i + 1] = scnt;
+        }
+    }
+    for (int t = 0; t < nt; t++)
+        if (l->part[t].oom)
+            return MF_ERR(e, MF_ENOMEM, "out of memory building neighbour lists");
+    nbr_off npair = nbr_offsets(start, np), nshort = sh ? nbr_offsets(sst, np) : 0;
     if (grow((void **)&l->idx, &l->cap, (size_t)npair + 1, sizeof *l->idx))
         return MF_ERR(e, MF_ENOMEM, "out of memory for %lld neighbour pairs", (long long)npair);
-    int *idx = l->idx;
-    /* pass 2: fill, in the same order */
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        if (!need[i])
-            continue;
-        nbr_off k = start[i];
-        const double *xi = &x[3 * i];
-        FOR_BLOCK(l, l->cell[i], cc, {
-            for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
-                double d2 = 0;
-                for (int a = 0; a < dim; a++) {
-                    double d = x[3 * j + a] - xi[a];
-                    d2 += d * d;
-                }
-                if (j != i && d2 < c2)
-                    idx[k++] = j;
-            }
-        });
+    if (sh && grow((void **)&sh->idx, &sh->cap, (size_t)nshort + 1, sizeof *sh->idx))
+        return MF_ERR(e, MF_ENOMEM, "out of memory for %lld short neighbour pairs", (long long)nshort);
+#pragma omp parallel for schedule(static, 1)
+    for (int t = 0; t < nt; t++) {
+        const nbr_part *pt = &l->part[t];
+        if (pt->i1 > pt->i0) {
+            memcpy(l->idx + start[pt->i0], pt->a, pt->na * sizeof *pt->a);
+            if (sh)
+                memcpy(sh->idx + sst[pt->i0], pt->b, pt->nb * sizeof *pt->b);
+        }
     }
     return MF_OK;
 }
@@ -187,6 +244,9 @@ void nbr_release(nbr_list *l)
     free(l->idx);
     free(l->cell_start);
     free(l->cell);
+    for (int t = 0; t < l->npart; t++)
+        free(l->part[t].a), free(l->part[t].b);
+    free(l->part);
     memset(l, 0, sizeof *l);
 }
 

@@ -29,15 +29,30 @@ typedef struct nbr_list {
     int *cell_start; /* [ncells + 1] after sorting */
     int *cell;       /* [np] cell of each particle */
     size_t cell_cap, np_cap;
+    struct nbr_part *part; /* per-thread buffers of the build (nbr.c) */
+    int npart;
 } nbr_list;
+
+/* A second, shorter list built in the same scan: the pairs of each list closer than cutoff,
+ * in the same order (nbr_build with sh != NULL).  The caller owns and frees start and idx. */
+typedef struct nbr_short {
+    double cutoff;
+    nbr_off *start;  /* [np + 1] */
+    int *idx;
+    size_t cap;      /* capacity of idx */
+} nbr_short;
 
 /* Cell-sort permutation of x[np][3] on a grid of cell size h:
  * perm[k] = old index of the particle that goes to slot k.  Also fills the grid of l. */
 mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int *perm, mf_err *e);
 
 /* Build lists for the particles with need[i] != 0 (x already in cell order: call after
- * nbr_sort and applying perm).  Pairs with distance < cutoff, j != i, in cell-scan order. */
-mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, mf_err *e);
+ * nbr_sort and applying perm).  Pairs with distance < cutoff, j != i, in cell-scan order;
+ * with sh, also sh's list of the pairs closer than sh->cutoff.  One scan of the cells (each
+ * thread its own share of slots, placed in order after it): the same lists for any thread
+ * count, at the cost of a second copy of them in l's buffers. */
+mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, nbr_short *sh,
+                    mf_err *e);
 
 /* Flag particles within one cell (3^dim block) of a cell holding a particle with src[i]. */
 void nbr_near(const nbr_list *l, int np, const unsigned char *src, unsigned char *out);

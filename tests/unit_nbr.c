@@ -37,7 +37,7 @@ static void check(int dim, int n1, double cutoff, const char *name)
         memcpy(&xs[3 * k], &x[3 * perm[k]], 3 * sizeof *x);
     for (int i = 0; i < np; i++)
         need[i] = i % 3 != 1; /* lists for two thirds of the particles */
-    st |= nbr_build(&l, np, xs, need, cutoff, &e);
+    st |= nbr_build(&l, np, xs, need, cutoff, NULL, &e);
     int bad = 0, pairs = 0, sorted = 1;
     for (int i = 0; i < np && !bad; i++) {
         if (i > 0 && l.cell[i] < l.cell[i - 1])
