@@ -1,7 +1,11 @@
 /* unit_nbr.c - the cell-list neighbour search against brute force (2-D and 3-D), on a
  * jittered lattice with a hole and a far outlier, and the kernel/lattice constants. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "mps.h"
 #include "nbr.h"
@@ -58,6 +62,42 @@ static void check(int dim, int n1, double cutoff, const char *name)
         }
     }
     TL_CHECK(st == 0 && bad == 0 && sorted, name, "status %d, %d mismatches over %d pairs, sorted %d", st, bad, pairs, sorted);
+    /* the short list of the same scan: each list filtered by distance < cutoff / 1.8, in order,
+     * and the same lists again with one thread and with three (the shares of the scan) */
+    nbr_short sh = {.cutoff = cutoff / 1.8};
+    int sbad = 0, tbad = 0;
+    for (int nt = 1; nt <= 3; nt += 2) {
+#ifdef _OPENMP
+        omp_set_num_threads(nt);
+#endif
+        nbr_list l2 = {0};
+        int *perm2 = calloc((size_t)np, sizeof *perm2);
+        st |= nbr_sort(&l2, dim, np, x, cutoff, perm2, &e);
+        st |= nbr_build(&l2, np, xs, need, cutoff, &sh, &e);
+        for (int i = 0; i < np; i++) {
+            tbad += l2.start[i] != l.start[i];
+            nbr_off q = sh.start[i];
+            for (nbr_off k = l2.start[i]; k < l2.start[i + 1]; k++) {
+                int j = l2.idx[k];
+                tbad += j != l.idx[k];
+                double d2 = 0;
+                for (int a = 0; a < dim; a++)
+                    d2 += (xs[3 * j + a] - xs[3 * i + a]) * (xs[3 * j + a] - xs[3 * i + a]);
+                if (sqrt(d2) < sh.cutoff)
+                    sbad += q >= sh.start[i + 1] || sh.idx[q++] != j;
+            }
+            sbad += q != sh.start[i + 1];
+        }
+        nbr_release(&l2);
+        free(perm2);
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(omp_get_num_procs());
+#endif
+    TL_CHECK(st == 0 && sbad == 0 && tbad == 0, "short list = the long one filtered, in order; same lists on 1 and 3 threads",
+             "status %d, %d short-list and %d thread mismatches", st, sbad, tbad);
+    free(sh.start);
+    free(sh.idx);
     /* permutation is a permutation */
     int *seen = calloc((size_t)np, sizeof *seen), dup = 0;
     for (int k = 0; k < np; k++)
