@@ -2,6 +2,7 @@
 """bench_report.py - OUT/report.md (and OUT/cost_error.png with gnuplot) from the benchmark's
 results.csv.  Usage: bench_report.py RESULTS.csv OUTDIR QUICK"""
 import csv
+import math
 import os
 import platform
 import subprocess
@@ -161,7 +162,6 @@ def main(argv):
     sc = sorted([r for r in rows if r["name"].startswith("tank3d-scaling-l0=") and not r["name"].endswith("thread")
                  and r["status"] == "ok"], key=lambda r: num(r, "particles"))
     if len(sc) >= 2:
-        import math
         L.append("## Cost against the particle count\n")
         L.append("The rigid 3-D tank's first 0.4 s, the large-step scheme at its adaptive step.  The cost of a simulated "
                  "second is the cost of a step times the steps: at a step bound by the velocity Courant number and the "

@@ -21,7 +21,7 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double sink;
+static volatile double sink; /* keeps the kernels' results live */
 
 static void k_compute(void)
 {
@@ -131,6 +131,5 @@ int main(void)
         double t1 = timed(K[k].f, 1), t2 = timed(K[k].f, 2);
         printf("%s %.4f %.4f %.2f\n", K[k].name, t1, t2, t1 / t2);
     }
-    fprintf(stderr, "%g\n", sink > 0 ? 0.0 : 1.0);
     return 0;
 }

@@ -30,38 +30,6 @@ static int resume_key(const char *key, size_t len)
     return 0;
 }
 
-unsigned long long ckpt_spec_hash(const char *text)
-{
-    unsigned long long h = 0xcbf29ce484222325ULL;
-    int in_time = 0;
-    for (const char *l = text; l && *l;) {
-        const char *end = strchr(l, '\n');
-        size_t len = end ? (size_t)(end - l) : strlen(l);
-        const char *a = l;
-        while (a < l + len && (*a == ' ' || *a == '\t'))
-            a++;
-        int skip = a == l + len || *a == '#';
-        if (!skip && *a == '[')
-            in_time = !strncmp(a, "[time]", 6) || !strncmp(a, "[time ", 6);
-        else if (!skip && in_time) {
-            const char *k = a;
-            while (k < l + len && *k != ' ' && *k != '=' && *k != '\t')
-                k++;
-            skip = resume_key(a, (size_t)(k - a));
-        }
-        if (!skip) {
-            for (size_t i = 0; i < len; i++) {
-                h ^= (unsigned char)l[i];
-                h *= 0x100000001b3ULL;
-            }
-            h ^= '\n';
-            h *= 0x100000001b3ULL;
-        }
-        l = end ? end + 1 : l + len;
-    }
-    return h;
-}
-
 /* One line of a spec text: [*l, *l + *len), *next the line after; blank and comment lines,
  * section headers and key lines told apart (kind 0, 'h', 'k'); *a: the first non-blank. */
 static const char *spec_line(const char *l, size_t *len, const char **a, int *kind)
@@ -83,6 +51,33 @@ static size_t key_len(const char *a, const char *stop)
     while (k < stop && *k != ' ' && *k != '=' && *k != '\t')
         k++;
     return (size_t)(k - a);
+}
+
+unsigned long long ckpt_spec_hash(const char *text)
+{
+    unsigned long long h = 0xcbf29ce484222325ULL;
+    int in_time = 0;
+    for (const char *l = text; l && *l;) {
+        size_t len;
+        const char *a;
+        int kind;
+        const char *next = spec_line(l, &len, &a, &kind);
+        int skip = kind == 0;
+        if (kind == 'h')
+            in_time = !strncmp(a, "[time]", 6) || !strncmp(a, "[time ", 6);
+        else if (kind == 'k' && in_time)
+            skip = resume_key(a, key_len(a, l + len));
+        if (!skip) {
+            for (size_t i = 0; i < len; i++) {
+                h ^= (unsigned char)l[i];
+                h *= 0x100000001b3ULL;
+            }
+            h ^= '\n';
+            h *= 0x100000001b3ULL;
+        }
+        l = next;
+    }
+    return h;
 }
 
 /* Does text have the key (key, klen) in a section whose header line is (hdr, hlen)?  hdr NULL:
