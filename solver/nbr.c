@@ -173,7 +173,21 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
             nbr_off cnt = 0, scnt = 0;
             if (need[i]) {
                 const double *xi = &x[3 * i];
-                FOR_BLOCK(l, l->cell[i], cc, {
+                /* gap[a][0 / 2]: the distance from xi to the lower / upper face of its own cell
+                 * along axis a, so a neighbour cell's box lies at least the gaps of its offsets
+                 * away; a cell farther than the cutoff holds no pair and is not scanned (about
+                 * a quarter of the 27 in 3-D).  The cells that are scanned keep their order, so
+                 * the lists are the same as scanning all. */
+                double gap[3][3] = {{0}};
+                int c = l->cell[i], ci[3] = {c % l->ncell[0], (c / l->ncell[0]) % l->ncell[1], c / (l->ncell[0] * l->ncell[1])};
+                for (int a = 0; a < dim; a++) {
+                    double g0 = xi[a] - (l->lo[a] + ci[a] * l->h), g1 = l->lo[a] + (ci[a] + 1) * l->h - xi[a];
+                    gap[a][0] = g0 > 0 ? g0 * g0 : 0;
+                    gap[a][2] = g1 > 0 ? g1 * g1 : 0;
+                }
+                FOR_BLOCK(l, c, cc, {
+                    if (gap[0][dx_ + 1] + gap[1][dy_ + 1] + gap[2][dz_ + 1] > c2 * (1 + 1e-9))
+                        continue;
                     for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
                         double d2 = 0;
                         for (int a = 0; a < dim; a++) {

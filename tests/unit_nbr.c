@@ -62,6 +62,32 @@ static void check(int dim, int n1, double cutoff, const char *name)
         }
     }
     TL_CHECK(st == 0 && bad == 0 && sorted, name, "status %d, %d mismatches over %d pairs, sorted %d", st, bad, pairs, sorted);
+    /* the order: every cell of the 3^dim block scanned in turn, its slots in order, each pair
+     * kept by distance (nbr_build skips the cells beyond the cutoff, which hold none) */
+    int obad = 0;
+    for (int i = 0; i < np; i++) {
+        if (!need[i])
+            continue;
+        nbr_off k = l.start[i];
+        int c = l.cell[i], ci[3] = {c % l.ncell[0], (c / l.ncell[0]) % l.ncell[1], c / (l.ncell[0] * l.ncell[1])};
+        for (int dz = dim == 3 ? -1 : 0; dz <= (dim == 3 ? 1 : 0); dz++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int cx = ci[0] + dx, cy = ci[1] + dy, cz = ci[2] + dz;
+                    if (cx < 0 || cy < 0 || cz < 0 || cx >= l.ncell[0] || cy >= l.ncell[1] || cz >= l.ncell[2])
+                        continue;
+                    int cc = cx + l.ncell[0] * (cy + l.ncell[1] * cz);
+                    for (int j = l.cell_start[cc]; j < l.cell_start[cc + 1]; j++) {
+                        double d2 = 0;
+                        for (int a = 0; a < dim; a++)
+                            d2 += (xs[3 * j + a] - xs[3 * i + a]) * (xs[3 * j + a] - xs[3 * i + a]);
+                        if (j != i && d2 < cutoff * cutoff)
+                            obad += k >= l.start[i + 1] || l.idx[k++] != j;
+                    }
+                }
+        obad += k != l.start[i + 1];
+    }
+    TL_CHECK(obad == 0, "lists in cell-scan order (the skipped cells held no pair)", "%d entries out of order", obad);
     /* the short list of the same scan: each list filtered by distance < cutoff / 1.8, in order,
      * and the same lists again with one thread and with three (the shares of the scan) */
     nbr_short sh = {.cutoff = cutoff / 1.8};
