@@ -87,8 +87,9 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
     return MF_OK;
 }
 
-/* Visit the cells of the 3^dim block around cell c: calls body for each cell index. */
-#define FOR_BLOCK(l, c, cc, body)                                                               \
+/* Visit the cells of the 3^dim block around cell c: runs the body (the trailing arguments) for
+ * each cell index cc, the offsets dx_, dy_, dz_ in scope. */
+#define FOR_BLOCK(l, c, cc, ...)                                                               \
     do {                                                                                        \
         int ci_[3] = {(c) % (l)->ncell[0], ((c) / (l)->ncell[0]) % (l)->ncell[1],                \
                       (c) / ((l)->ncell[0] * (l)->ncell[1])};                                   \
@@ -101,7 +102,7 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
                         z_ >= (l)->ncell[2])                                                    \
                         continue;                                                               \
                     int cc = x_ + (l)->ncell[0] * (y_ + (l)->ncell[1] * z_);                    \
-                    body;                                                                       \
+                    __VA_ARGS__;                                                                \
                 }                                                                               \
     } while (0)
 
@@ -123,14 +124,6 @@ typedef struct nbr_part {
 #define NBR_T() 1
 #define NBR_ID() 0
 #endif
-
-static int push(int **a, size_t *n, size_t *cap, int v)
-{
-    if (*n == *cap && grow((void **)a, cap, *n + 1, sizeof **a))
-        return -1;
-    (*a)[(*n)++] = v;
-    return 0;
-}
 
 mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *need, double cutoff, nbr_short *sh,
                     mf_err *e)
@@ -155,7 +148,7 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         l->part = q;
         l->npart = maxt;
     }
-    double c2 = cutoff * cutoff, sc = sh ? sh->cutoff : 0;
+    double c2 = cutoff * cutoff, sc = sh ? sh->cutoff : 0, slo2 = sc * sc * (1 - 1e-12), shi2 = sc * sc * (1 + 1e-12);
     int dim = l->dim, nt = 1;
     /* One scan: each thread lists a contiguous share of slots into its own buffers (counts into
      * start[i + 1]); the shares are then placed one after the other.  Every list, and so the
@@ -166,9 +159,29 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
         int T = NBR_T(), t = NBR_ID();
         nbr_part *pt = &l->part[t];
 #pragma omp single
-        nt = T;
-        pt->i0 = (int)((long long)np * t / T), pt->i1 = (int)((long long)np * (t + 1) / T);
-        pt->na = pt->nb = 0, pt->oom = 0;
+        {
+            /* shares of equal counts of listed slots (the work), each contiguous: share k
+             * starts at the first slot before which k / T of them lie */
+            nt = T;
+            long long tot = 0, run = 0;
+            for (int i = 0; i < np; i++)
+                tot += need[i] != 0;
+            int k = 1;
+            l->part[0].i0 = 0;
+            for (int i = 0; i <= np && k < T; i++) {
+                while (k < T && run >= tot * k / T) {
+                    l->part[k - 1].i1 = l->part[k].i0 = i;
+                    k++;
+                }
+                if (i < np)
+                    run += need[i] != 0;
+            }
+            l->part[T - 1].i1 = np;
+        }
+        /* the share's buffers in locals while it runs: the threads' nbr_part records share
+         * cache lines, and writing them per cell made the cores fight over those lines */
+        int *la = pt->a, *lb = pt->b, oom = 0;
+        size_t na = 0, nb = 0, capa = pt->capa, capb = pt->capb;
         for (int i = pt->i0; i < pt->i1; i++) {
             nbr_off cnt = 0, scnt = 0;
             if (need[i]) {
@@ -186,29 +199,38 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
                     gap[a][2] = g1 > 0 ? g1 * g1 : 0;
                 }
                 FOR_BLOCK(l, c, cc, {
-                    if (gap[0][dx_ + 1] + gap[1][dy_ + 1] + gap[2][dz_ + 1] > c2 * (1 + 1e-9))
+                    if (gap[0][dx_ + 1] + gap[1][dy_ + 1] + gap[2][dz_ + 1] > c2 * (1 + 1e-9) || oom)
                         continue;
-                    for (int j = l->cell_start[cc]; j < l->cell_start[cc + 1]; j++) {
-                        double d2 = 0;
-                        for (int a = 0; a < dim; a++) {
-                            double d = x[3 * j + a] - xi[a];
-                            d2 += d * d;
+                    int j0 = l->cell_start[cc], j1 = l->cell_start[cc + 1];
+                    /* room for the whole cell in both lists: one check a cell, not a pair */
+                    if (grow((void **)&la, &capa, na + (size_t)(j1 - j0), sizeof *la) ||
+                        (sh && grow((void **)&lb, &capb, nb + (size_t)(j1 - j0), sizeof *lb))) {
+                        oom = 1;
+                        continue;
+                    }
+                    size_t na0 = na, nb0 = nb;
+                    for (int j = j0; j < j1; j++) {
+                        const double *xj = &x[3 * j];
+                        double dx = xj[0] - xi[0], dy = xj[1] - xi[1], d2 = dx * dx + dy * dy;
+                        if (dim == 3) {
+                            double dz = xj[2] - xi[2];
+                            d2 += dz * dz;
                         }
                         if (j == i || !(d2 < c2))
                             continue;
-                        pt->oom |= push(&pt->a, &pt->na, &pt->capa, j);
-                        cnt++;
-                        if (sh && sqrt(d2) < sc) {
-                            pt->oom |= push(&pt->b, &pt->nb, &pt->capb, j);
-                            scnt++;
-                        }
+                        la[na++] = j;
+                        /* sqrt only where d2 is within rounding of sc^2 */
+                        if (sh && (d2 < slo2 || (d2 < shi2 && sqrt(d2) < sc)))
+                            lb[nb++] = j;
                     }
+                    cnt += (nbr_off)(na - na0), scnt += (nbr_off)(nb - nb0);
                 });
             }
             start[i + 1] = cnt;
             if (sh)
                 sst[i + 1] = scnt;
         }
+        pt->a = la, pt->b = lb, pt->na = na, pt->nb = nb, pt->capa = capa, pt->capb = capb, pt->oom = oom;
     }
     for (int t = 0; t < nt; t++)
         if (l->part[t].oom)
