@@ -61,6 +61,32 @@ static double dist(const double *a, const double *b, int dim, double r[3])
     return sqrt(d2);
 }
 
+/* The loops over neighbour lists run over every slot, but only fluid and the walls it reaches
+ * have work, and those are not spread evenly over the slots (cell order): they are shared in
+ * chunks of MPS_CHUNK slots as threads come free.  Each slot writes only its own results, so
+ * the schedule does not change them. */
+#define MPS_CHUNK 64
+
+#ifdef _OPENMP
+#include <omp.h>
+#define MPS_MAXT() omp_get_max_threads()
+#define MPS_T() omp_get_num_threads()
+#define MPS_ID() omp_get_thread_num()
+#else
+#define MPS_MAXT() 1
+#define MPS_T() 1
+#define MPS_ID() 0
+#endif
+
+/* |b - a|^2 summed as dist() sums it */
+static inline double dist2(const double *a, const double *b, int dim)
+{
+    double d2 = 0;
+    for (int k = 0; k < dim; k++)
+        d2 += (b[k] - a[k]) * (b[k] - a[k]);
+    return d2;
+}
+
 _Static_assert(3LL * MPS_NP_MAX <= INT_MAX, "x[3 i + q] for i < MPS_NP_MAX is an int index");
 
 mf_status mps_check_size(int np, mf_err *e)
@@ -139,13 +165,14 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     s->id = mf_calloc(e, n1, sizeof *s->id, "ids");
     s->sid = mf_calloc(e, n1, sizeof *s->sid, "structure ids");
     s->row = mf_calloc(e, n1, sizeof *s->row, "PPE rows");
+    s->slot = mf_calloc(e, n1, sizeof *s->slot, "PPE row slots");
     s->perm = mf_calloc(e, n1, sizeof *s->perm, "permutation");
     if (c->hydro_split > 0) {
         s->split.R = mf_calloc(e, n1, sizeof *s->split.R, "split reference");
         s->split.ga = mf_calloc(e, n3, sizeof *s->split.ga, "split acceleration");
     }
     if (!s->x || !s->v || !s->X0 || !s->xb || !s->ds || !s->acc || !s->tmp || !s->p || !s->n || !s->rhs || !s->sol ||
-        !s->type || !s->surf || !s->need || !s->id || !s->sid || !s->row || !s->perm ||
+        !s->type || !s->surf || !s->need || !s->id || !s->sid || !s->row || !s->slot || !s->perm ||
         (c->hydro_split > 0 && (!s->split.R || !s->split.ga))) {
         mps_release(s);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
@@ -179,6 +206,10 @@ void mps_release(mps_sys *s)
     free(s->rhs);
     free(s->sol);
     free(s->row);
+    free(s->slot);
+    for (int t = 0; t < s->nasm; t++)
+        free(s->asmb[t].col), free(s->asmb[t].val);
+    free(s->asmb);
     free(s->perm);
     free(s->tmp);
     free(s->split.eta);
@@ -318,7 +349,7 @@ static void explicit_accel(mps_sys *s)
     const nbr_off *st = s->nl.start;
     const int *nb = s->nl.idx, dim = p->dim;
     double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
@@ -351,7 +382,7 @@ static void collisions(mps_sys *s, double dt)
     const nbr_off *st = s->sstart;
     const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double *dv = s->acc;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         double d[3] = {0, 0, 0}, r[3], cw = p->coll_dist;
         if (s->type[i] == PT_FLUID && p->coll_wall != p->coll_dist && p->coll_wall_all)
@@ -431,7 +462,7 @@ static void density_and_surface(mps_sys *s)
     const nbr_off *st = s->sstart;
     const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
     double cs = -p->shift * p->l0 * p->l0 * dim / p->n0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         if (!s->need[i] || !LIVE(s->type[i])) {
             s->n[i] = 0;
@@ -481,7 +512,7 @@ static void shift_surface(mps_sys *s)
     const nbr_off *st = s->sstart;
     const int *nb = s->sidx, dim = p->dim;
     double cap = p->shift_cap, re2 = p->re_n * p->re_n;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
             continue;
@@ -505,78 +536,121 @@ static void shift_surface(mps_sys *s)
     }
 }
 
-/* Assemble A = -lap (eq. 6) over the unknowns and b = -(eq. 8 source); warm start from P. */
+/* Assemble A = -lap (eq. 6) over the unknowns and b = -(eq. 8 source); warm start from P.
+ * One pass over the lists: each thread fills a contiguous share of the rows into its own
+ * buffers, the shares are then copied one after the other into the packed CSR arrays (the
+ * packed matrix is what stays in cache: rows left at their Verlet-list size, tried, spread it
+ * over 1.7 times the memory and the 3-D tank's matvec ran three times slower).  The entries
+ * and their order are those of a serial fill, for any thread count. */
 static mf_status assemble(mps_sys *s, double dt, mf_err *e)
 {
     const mps_params *p = &s->par;
-    const nbr_off *st = s->nl.start;
-    const int *nb = s->nl.idx, dim = p->dim;
+    const nbr_off *st = s->nl.start, *sst = s->sstart;
+    const int *nb = s->nl.idx, *snb = s->sidx, dim = p->dim;
     int np = s->np, n = 0;
     for (int i = 0; i < np; i++)
-        s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n++ : -1;
+        if ((s->row[i] = s->need[i] && LIVE(s->type[i]) && !s->surf[i] ? n : -1) >= 0)
+            s->slot[n++] = i;
     MF_CHECK(e, ppe_reserve(&s->ppe, n, 0, e));
-    nbr_off *rp = s->ppe.rowptr;
-    /* pass 1: entries per row (diagonal + unknown neighbours within re_lap).  Filling rows
-     * sized by the Verlet list in one pass instead (tried) spreads the matrix over 1.7 times
-     * the memory, and the 3-D tank's matvec ran three times slower: the packed matrix is what
-     * stays in cache. */
-    double re2 = p->re_lap * p->re_lap;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        if (s->row[i] < 0)
-            continue;
-        int cnt = 1;
-        double r[3];
-        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
-            int j = nb[k];
-            if (s->row[j] >= 0) {
-                double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-                cnt += d * d < re2;
-            }
-        }
-        rp[s->row[i] + 1] = cnt;
+    int maxt = MPS_MAXT();
+    if (maxt > s->nasm) {
+        mps_asm *q = realloc(s->asmb, (size_t)maxt * sizeof *q);
+        if (!q)
+            return MF_ERR(e, MF_ENOMEM, "out of memory for the pressure system's assembly buffers");
+        memset(q + s->nasm, 0, (size_t)(maxt - s->nasm) * sizeof *q);
+        s->asmb = q, s->nasm = maxt;
     }
-    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)nbr_offsets(rp, n), e));
-    rp = s->ppe.rowptr;
-    int *col = s->ppe.col;
-    double *val = s->ppe.val;
+    nbr_off *rp = s->ppe.rowptr;
+    double re2 = p->re_lap * p->re_lap, re2_hi = re2 * (1 + 1e-12);
     double c = 2.0 * dim / (p->n0_lap * p->lambda);
     /* the density error relaxes at gamma / dt per second (its part of the corrected velocity's
      * divergence): with mps.gamma_time that rate is 1 / tau at any step */
     double gam = mps_gamma(p, dt);
     double cdiv = (1 - gam) * p->rho / dt * dim / p->n0, cpc = gam * p->rho / (dt * dt);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++) {
-        int ri = s->row[i];
-        if (ri < 0)
-            continue;
-        nbr_off k0 = rp[ri], kk = k0 + 1;
-        double diag = 0, div = 0, r[3];
-        const double *vi = &s->v[3 * i];
-        for (nbr_off k = st[i]; k < st[i + 1]; k++) {
-            int j = nb[k];
-            if (!LIVE(s->type[j]))
-                continue;
-            double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
-            double wl = kernel_w(d, p->re_lap), wn = kernel_w(d, p->re_n);
-            diag += c * wl;
-            if (s->row[j] >= 0 && d * d < re2) {
-                col[kk] = s->row[j];
-                val[kk++] = -c * wl;
+    int nt = 1;
+#pragma omp parallel
+    {
+        int T = MPS_T(), t = MPS_ID();
+#pragma omp single
+        nt = T;
+        mps_asm *ab = &s->asmb[t];
+        ab->r0 = (int)((long long)n * t / T), ab->r1 = (int)((long long)n * (t + 1) / T);
+        ab->oom = 0;
+        int *bc = ab->col;
+        double *bv = ab->val;
+        size_t nz = 0, cap = ab->cap;
+        for (int ri = ab->r0; ri < ab->r1 && !ab->oom; ri++) {
+            int i = s->slot[ri];
+            size_t room = nz + (size_t)(st[i + 1] - st[i]) + 1;
+            if (room > cap) {
+                size_t c2 = cap ? 2 * cap : 4096;
+                while (c2 < room)
+                    c2 *= 2;
+                int *nc = realloc(bc, c2 * sizeof *nc);
+                double *nv = nc ? realloc(bv, c2 * sizeof *nv) : NULL;
+                if (nc)
+                    bc = nc;
+                if (nv)
+                    bv = nv;
+                if (!nc || !nv) {
+                    ab->oom = 1;
+                    break;
+                }
+                cap = c2;
             }
-            if (wn > 0 && d > 0) { /* divergence, eq. 5 (a coincident pair has no direction) */
-                double dv = 0;
-                for (int q = 0; q < dim; q++)
-                    dv += (s->v[3 * j + q] - vi[q]) * r[q];
-                div += dv / (d * d) * wn;
+            size_t k0 = nz, kk = k0 + 1;
+            double diag = 0, div = 0, r[3];
+            const double *vi = &s->v[3 * i];
+            /* the Laplacian over the long list; a pair beyond re_lap adds W = 0 (an exact
+             * no-op), so it is skipped before its sqrt */
+            for (nbr_off k = st[i]; k < st[i + 1]; k++) {
+                int j = nb[k];
+                if (!LIVE(s->type[j]) || dist2(&s->x[3 * i], &s->x[3 * j], dim) > re2_hi)
+                    continue;
+                double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+                double wl = kernel_w(d, p->re_lap);
+                diag += c * wl;
+                if (s->row[j] >= 0 && d * d < re2) {
+                    bc[kk] = s->row[j];
+                    bv[kk++] = -c * wl;
+                }
             }
+            /* the divergence, eq. 5, over the short list (the pairs within re_n + skin, in the
+             * long list's order: the same terms in the same order) */
+            for (nbr_off k = sst[i]; k < sst[i + 1]; k++) {
+                int j = snb[k];
+                if (!LIVE(s->type[j]))
+                    continue;
+                double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r), wn = kernel_w(d, p->re_n);
+                if (wn > 0 && d > 0) { /* a coincident pair has no direction */
+                    double dv = 0;
+                    for (int q = 0; q < dim; q++)
+                        dv += (s->v[3 * j + q] - vi[q]) * r[q];
+                    div += dv / (d * d) * wn;
+                }
+            }
+            bc[k0] = ri;
+            bv[k0] = diag;
+            nz = kk;
+            rp[ri + 1] = (nbr_off)(kk - k0);
+            /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap */
+            s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
+            s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
         }
-        col[k0] = ri;
-        val[k0] = diag;
-        /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap */
-        s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
-
-        s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
+        ab->col = bc, ab->val = bv, ab->cap = cap, ab->nz = nz;
+    }
+    for (int t = 0; t < nt; t++)
+        if (s->asmb[t].oom)
+            return MF_ERR(e, MF_ENOMEM, "out of memory assembling the pressure system (%d rows)", n);
+    MF_CHECK(e, ppe_reserve(&s->ppe, n, (size_t)nbr_offsets(s->ppe.rowptr, n), e));
+    rp = s->ppe.rowptr;
+#pragma omp parallel for schedule(static, 1)
+    for (int t = 0; t < nt; t++) {
+        const mps_asm *ab = &s->asmb[t];
+        if (ab->r1 > ab->r0) {
+            memcpy(s->ppe.col + rp[ab->r0], ab->col, ab->nz * sizeof *ab->col);
+            memcpy(s->ppe.val + rp[ab->r0], ab->val, ab->nz * sizeof *ab->val);
+        }
     }
     return MF_OK;
 }

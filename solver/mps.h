@@ -106,6 +106,14 @@ typedef struct mps_walls {
     const void *ctx;
 } mps_walls;
 
+/* One thread's share of the pressure system's assembly (mps.c): rows [r0, r1). */
+typedef struct mps_asm {
+    int r0, r1, oom;
+    int *col;
+    double *val;
+    size_t nz, cap;
+} mps_asm;
+
 typedef struct mps_sys {
     mps_params par;
     mps_walls walls;
@@ -116,7 +124,9 @@ typedef struct mps_sys {
     /* work */
     unsigned char *need;
     double *xb, *ds, *acc, *rhs, *sol; /* ds: this step's shift [np][3] m */
-    int *row, *perm;
+    int *row, *slot, *perm;       /* row: the PPE row of a slot (-1: none); slot: the slot of a row */
+    mps_asm *asmb;
+    int nasm;
     void *tmp;
     nbr_list nl;                  /* pairs within max(re_n, re_lap) + skin */
     nbr_off *sstart;              /* [np + 1] offsets into sidx */
