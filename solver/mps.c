@@ -348,7 +348,7 @@ static void explicit_accel(mps_sys *s)
     const mps_params *p = &s->par;
     const nbr_off *st = s->nl.start;
     const int *nb = s->nl.idx, dim = p->dim;
-    double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu;
+    double c = 2.0 * dim / (p->n0_lap * p->lambda) * p->nu, re2_hi = p->re_lap * p->re_lap * (1 + 1e-12);
 #pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         if (s->type[i] != PT_FLUID)
@@ -357,7 +357,8 @@ static void explicit_accel(mps_sys *s)
         const double *vi = &s->v[3 * i];
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
-            if (!LIVE(s->type[j]))
+            /* a pair beyond re_lap adds (v_j - v_i) 0: skipped before its sqrt */
+            if (!LIVE(s->type[j]) || dist2(&s->x[3 * i], &s->x[3 * j], dim) > re2_hi)
                 continue;
             double w = kernel_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_lap);
             for (int q = 0; q < dim; q++)
@@ -461,7 +462,7 @@ static void density_and_surface(mps_sys *s)
     const mps_params *p = &s->par;
     const nbr_off *st = s->sstart;
     const int *nb = s->sidx, dim = p->dim; /* pairs within re_n + skin */
-    double cs = -p->shift * p->l0 * p->l0 * dim / p->n0;
+    double cs = -p->shift * p->l0 * p->l0 * dim / p->n0, ren2_hi = p->re_n * p->re_n * (1 + 1e-12);
 #pragma omp parallel for schedule(dynamic, MPS_CHUNK)
     for (int i = 0; i < s->np; i++) {
         if (!s->need[i] || !LIVE(s->type[i])) {
@@ -473,7 +474,8 @@ static void density_and_surface(mps_sys *s)
         int live = 0;
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
-            if (s->type[j] == PT_ESCAPED)
+            /* a pair of the skin, beyond re_n, has w = 0: skipped before its sqrt */
+            if (s->type[j] == PT_ESCAPED || dist2(&s->x[3 * i], &s->x[3 * j], dim) > ren2_hi)
                 continue;
             double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
             double w = kernel_w(rij, p->re_n);

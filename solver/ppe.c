@@ -12,7 +12,7 @@ mf_status ppe_reserve(ppe_sys *s, int n, size_t nnz, mf_err *e)
                       PPE_ROWS_MAX);
     if (n + 1 > s->n_cap) {
         int cap = (int)(((size_t)n + 1) * 5 / 4 + 16);
-        int nb = cap / PPE_BLOCK + 2;
+        int nb = 2 * (cap / PPE_BLOCK + 2); /* two sets of block sums (ppe_pcg) */
         int64_t *rp = realloc(s->rowptr, (size_t)cap * sizeof *rp);
         if (rp)
             s->rowptr = rp;
@@ -91,6 +91,8 @@ static void precondition(const ppe_sys *s, int precond, const double *r, double 
 int ppe_pcg(ppe_sys *s, const double *b, double *x, double tol, int maxit, int precond, double *relres)
 {
     int n = s->n;
+    const int64_t *rp = s->rowptr;
+    const double *val = s->val;
     double *r = s->r, *z = s->z, *d = s->d, *q = s->q;
     double bnorm = sqrt(dot(s, b, b));
     if (n == 0 || bnorm == 0) {
@@ -118,17 +120,34 @@ int ppe_pcg(ppe_sys *s, const double *b, double *x, double tol, int maxit, int p
         if (!(dq > 0)) /* breakdown: the matrix is not positive definite here */
             break;
         double alpha = rz / dq;
-#pragma omp parallel for schedule(static)
-        for (int i = 0; i < n; i++) {
-            x[i] += alpha * d[i];
-            r[i] -= alpha * q[i];
-        }
         it++;
-        rn = sqrt(dot(s, r, r));
+        /* x += alpha d, r -= alpha q, then z = M^-1 r, with the blocks of r.r and r.z in the
+         * same pass (the sums of dot(), block by block); z is not needed when r has converged */
+        int nb = (n + PPE_BLOCK - 1) / PPE_BLOCK;
+        double *part = s->part, *part2 = s->part + nb;
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < nb; k++) {
+            int i1 = (k + 1) * PPE_BLOCK < n ? (k + 1) * PPE_BLOCK : n;
+            double rr = 0, rzk = 0;
+            for (int i = k * PPE_BLOCK; i < i1; i++) {
+                x[i] += alpha * d[i];
+                r[i] -= alpha * q[i];
+                z[i] = precond == 1 ? r[i] / val[rp[i]] : r[i];
+                rr += r[i] * r[i];
+                rzk += r[i] * z[i];
+            }
+            part[k] = rr;
+            part2[k] = rzk;
+        }
+        double rr = 0, rz1 = 0;
+        for (int k = 0; k < nb; k++)
+            rr += part[k];
+        for (int k = 0; k < nb; k++)
+            rz1 += part2[k];
+        rn = sqrt(rr);
         if (rn <= tol * bnorm || !isfinite(rn))
             break;
-        precondition(s, precond, r, z);
-        double rz1 = dot(s, r, z), beta = rz1 / rz;
+        double beta = rz1 / rz;
         rz = rz1;
 #pragma omp parallel for schedule(static)
         for (int i = 0; i < n; i++)
