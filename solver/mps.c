@@ -78,12 +78,15 @@ static double dist(const double *a, const double *b, int dim, double r[3])
 #define MPS_ID() 0
 #endif
 
-/* |b - a|^2 summed as dist() sums it */
-static inline double dist2(const double *a, const double *b, int dim)
+/* |b - a|^2 summed as dist() sums it, r = b - a: sqrt of it is dist()'s value, bit for bit */
+static inline double dist2(const double *a, const double *b, int dim, double r[3])
 {
     double d2 = 0;
-    for (int k = 0; k < dim; k++)
-        d2 += (b[k] - a[k]) * (b[k] - a[k]);
+    r[2] = 0;
+    for (int k = 0; k < dim; k++) {
+        r[k] = b[k] - a[k];
+        d2 += r[k] * r[k];
+    }
     return d2;
 }
 
@@ -358,9 +361,10 @@ static void explicit_accel(mps_sys *s)
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             /* a pair beyond re_lap adds (v_j - v_i) 0: skipped before its sqrt */
-            if (!LIVE(s->type[j]) || dist2(&s->x[3 * i], &s->x[3 * j], dim) > re2_hi)
+            double d2;
+            if (!LIVE(s->type[j]) || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], dim, r)) > re2_hi)
                 continue;
-            double w = kernel_w(dist(&s->x[3 * i], &s->x[3 * j], dim, r), p->re_lap);
+            double w = kernel_w(sqrt(d2), p->re_lap);
             for (int q = 0; q < dim; q++)
                 a[q] += (s->v[3 * j + q] - vi[q]) * w;
         }
@@ -475,9 +479,10 @@ static void density_and_surface(mps_sys *s)
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
             /* a pair of the skin, beyond re_n, has w = 0: skipped before its sqrt */
-            if (s->type[j] == PT_ESCAPED || dist2(&s->x[3 * i], &s->x[3 * j], dim) > ren2_hi)
+            double d2;
+            if (s->type[j] == PT_ESCAPED || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], dim, r)) > ren2_hi)
                 continue;
-            double rij = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+            double rij = sqrt(d2);
             double w = kernel_w(rij, p->re_n);
             if (w == 0)
                 continue;
@@ -607,9 +612,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
              * no-op), so it is skipped before its sqrt */
             for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
-                if (!LIVE(s->type[j]) || dist2(&s->x[3 * i], &s->x[3 * j], dim) > re2_hi)
+                double d2;
+                if (!LIVE(s->type[j]) || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], dim, r)) > re2_hi)
                     continue;
-                double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r);
+                double d = sqrt(d2);
                 double wl = kernel_w(d, p->re_lap);
                 diag += c * wl;
                 if (s->row[j] >= 0 && d * d < re2) {
