@@ -7,6 +7,7 @@ and the plots in STUDY_DIR/plots.  Per case: the run's cost and counters, the pr
 roll cycle at P, the deflection amplitudes at A-F, the wave height range at W; then the paper's
 findings (docs/method.md section 4) checked one by one on the numbers, over the cycles after the
 first (the start ramp).  Exit 2 on bad usage."""
+import math
 import os
 import sys
 
@@ -44,6 +45,53 @@ def cycles(path):
     names = [" ".join(head[i:i + 3]) for i in range(0, len(head), 3)]
     rows = [[float(x) for x in l.split()] for l in lines[1:]]
     return names, rows
+
+
+def running_mean(v, k):
+    """Centred running mean over k samples (fewer at the ends)."""
+    c = [0.0]
+    for x in v:
+        c.append(c[-1] + x)
+    h, n = k // 2, len(v)
+    return [(c[min(n, i + h + 1)] - c[max(0, i - h)]) / (min(n, i + h + 1) - max(0, i - h)) for i in range(n)]
+
+
+def vibration_decay(csv_path, period, probe="B", window=0.06):
+    """The wall's vibration after each impact at P, from a case's probes.csv: per whole roll
+    cycle after the first, the time of the largest 10 ms mean of P (cycles whose peak is below a
+    quarter of the record's largest are left out: no impact), and the rms of the deflection at
+    `probe` about its `window`-wide centred running mean (the vibration, without the slow load)
+    over the 50 ms from that peak (a1) and the 100 ms after those (a2), mm.  Returns
+    [(cycle, t_peak, a1, a2)], or None without the columns."""
+    if not os.path.exists(csv_path):
+        return None
+    lines = [l.strip().split(",") for l in open(csv_path) if l.strip()]
+    head = lines[0]
+    if "P_Pa" not in head or probe + "_m" not in head or len(lines) < 20:
+        return None
+    kt, kp, kw = head.index("time_s"), head.index("P_Pa"), head.index(probe + "_m")
+    t = [float(r[kt]) for r in lines[1:]]
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    P = running_mean([float(r[kp]) for r in lines[1:]], max(1, int(round(0.01 / dt))))
+    w = [1e3 * float(r[kw]) for r in lines[1:]]
+    slow = running_mean(w, max(1, int(round(window / dt))))
+    res = [a - b for a, b in zip(w, slow)]
+    top = max(P) if P else 0
+    out = []
+
+    def rms(a, b):
+        v = [res[i] for i in range(len(t)) if a <= t[i] < b]
+        return math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")
+
+    for c in range(2, int((t[-1] + 1e-9) / period) + 1):
+        idx = [i for i in range(len(t)) if (c - 1) * period <= t[i] < c * period]
+        if not idx:
+            continue
+        i = max(idx, key=lambda k: P[k])
+        if P[i] < 0.25 * top or t[i] + 0.15 > t[-1]:
+            continue
+        out.append((c, t[i], rms(t[i], t[i] + 0.05), rms(t[i] + 0.05, t[i] + 0.15)))
+    return out
 
 
 def main(argv):
@@ -159,8 +207,16 @@ def main(argv):
                     "the middle of the wall, E-F (global bending; Zhang & Wan 2018)"
                 print("- %s: the sensor that vibrates most (paper: %s): %s (%s)" % (
                     c, want, top[0], ", ".join("%s %.3g mm" % sa for sa in amps)))
-    print("\nThe decay of the vibration after each impact (3-D) and the locality of the bulge are read "
-          "from the plots and the ParaView files; they are not checked here.")
+        for c in group if dim == "3" else []: # the paper's 3-D finding: the vibration decays after each impact
+            dec = vibration_decay(os.path.join(sdir, c, "probes.csv"), period)
+            if dec:
+                k = sum(a2 < 0.5 * a1 for _, _, a1, a2 in dec)
+                print("- %s: the vibration at B decays after each impact (paper: yes): %s, after %d of %d impacts (its rms "
+                      "about its 60 ms running mean over the 50 ms from the peak at P, then over the 100 ms after; "
+                      "decaying: less than half: %s)" % (
+                          c, "yes" if k == len(dec) else "no", k, len(dec),
+                          ", ".join("cycle %d %.2f -> %.2f mm" % (cy, a1, a2) for cy, _, a1, a2 in dec)))
+    print("\nThe locality of the bulge is read from the plots and the ParaView files; it is not checked here.")
     return 0
 
 

@@ -422,3 +422,30 @@ echo "$out" | awk -F'|' '$3 ~ /P/ && $2 ~ /pn_alt/ && $4 == " 1 " { ok = ($7 > 1
     $3 ~ /P/ && $2 ~ /pn_smooth/ && $4 == " 1 " { sm = ($8 < 1 && $11 > 0.5 && $10 < 1) } END { exit !(ok && sm) }' &&
     ok "pressure_noise.py: an odd-even alternation reads lag1 < -0.9, noise 20 %, ratio 1.2; a smooth wave none" ||
     ko "pressure_noise.py on synthetic records" "$out"
+
+# ---- study_report.py's vibration decay on synthetic records: a 15 Hz ringing that an impact
+# at P starts and that decays in 30 ms reads "decays" after each of the three impacts; the same
+# ringing without decay after none
+/usr/bin/python3 - "$TMP" <<'PY'
+import math, sys
+T = 1.6312
+for name, tau in (("vd_decay", 0.03), ("vd_steady", 1e9)):
+    with open(sys.argv[1] + "/" + name + ".csv", "w") as f:
+        f.write("time_s,P_Pa,W_m,B_m\n")
+        for k in range(int(4 * T / 0.001) + 10):  # four whole periods
+            t = k * 0.001
+            c, ph = int(t / T), t % T
+            P = 500 * (1 + math.sin(2 * math.pi * t / T)) + (8000 if abs(ph - 0.8) < 0.003 else 0)
+            dt = ph - 0.8
+            B = 1e-3 * math.sin(2 * math.pi * t / T) + (2e-3 * math.sin(2 * math.pi * 15 * dt) * math.exp(-dt / tau) if dt > 0 else 0)
+            f.write("%.4f,%.6g,0,%.9g\n" % (t, P, B))
+PY
+out=$(cd scripts && /usr/bin/python3 -c "
+import study_report as s, sys
+for n in ('vd_decay', 'vd_steady'):
+    d = s.vibration_decay(sys.argv[1] + '/' + n + '.csv', 1.6312)
+    print(n, len(d), sum(a2 < 0.5 * a1 for _, _, a1, a2 in d), ' '.join('%.3f/%.3f' % (a1, a2) for _, _, a1, a2 in d))
+" "$TMP" 2>&1)
+echo "$out" | awk '$1 == "vd_decay" { a = ($2 == 3 && $3 == 3) } $1 == "vd_steady" { b = ($2 == 3 && $3 == 0) } END { exit !(a && b) }' &&
+    ok "study_report.py: a ringing that decays after each impact reads so at all three; a steady one at none" ||
+    ko "study_report.py vibration decay on synthetic records" "$out"
