@@ -216,12 +216,18 @@ mf_status nbr_build(nbr_list *l, int np, const double *x, const unsigned char *n
                             double dz = xj[2] - xi[2];
                             d2 += dz * dz;
                         }
-                        if (j == i || !(d2 < c2))
-                            continue;
-                        la[na++] = j;
-                        /* sqrt only where d2 is within rounding of sc^2 */
-                        if (sh && (d2 < slo2 || (d2 < shi2 && sqrt(d2) < sc)))
-                            lb[nb++] = j;
+                        /* written always, kept by the count (room is reserved): no branch
+                         * on the pair test, which goes either way about a fifth of the time */
+                        int in = (j != i) & (d2 < c2);
+                        la[na] = j;
+                        na += (size_t)in;
+                        if (sh) {
+                            int ins = in & (d2 < slo2);
+                            if (in & !ins & (d2 < shi2)) /* sqrt only within rounding of sc^2 */
+                                ins = sqrt(d2) < sc;
+                            lb[nb] = j;
+                            nb += (size_t)ins;
+                        }
                     }
                     cnt += (nbr_off)(na - na0), scnt += (nbr_off)(nb - nb0);
                 });
