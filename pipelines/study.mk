@@ -25,8 +25,8 @@
 #   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
 #   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
-#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall for
-#                every fluid particle, surface_dense; the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s, 1e-3 s with
+#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall (in
+#                3-D for every fluid particle), surface_dense; the adaptive step, dt_max 0.21 l0 s/m up to 2e-3 s, 1e-3 s with
 #                elastic walls), about ten times faster  (shipped)
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
@@ -56,7 +56,7 @@ STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))
 study_end     = $(or $(END_$(1)),$(END))
 # the large-step scheme's preprocessor and solver settings (SCHEME = large)
-study_pre_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh pre))
+study_pre_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh pre $(if $(findstring 3d,$(1)),3,2)))
 # (a case whose spec has an elastic structure, a youngs_modulus, runs at the coupled cap)
 study_run_scheme = $(if $(filter large,$(SCHEME)),$(shell sh scripts/large_step.sh run $(call study_spacing,$(1)) \
                    $(if $(shell grep -l '^[[:space:]]*youngs_modulus' $(call study_spec,$(1)) 2>/dev/null),coupled)))
@@ -87,7 +87,7 @@ $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(B
 	@echo "study: preprocessing $* (l0 = $(call study_spacing,$*) m)"
 	@rm -rf $(@D)/run $(@D)/run.done
 	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*) \
-	    $(study_pre_scheme)
+	    $(call study_pre_scheme,$*)
 
 # solver: fresh, or --resume when the folder holds a checkpoint of this model (the run's
 # spec.txt holds its step settings, SCHEME's among them: a resume sets only the end and the

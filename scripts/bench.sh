@@ -22,7 +22,7 @@ mkdir -p "$OUT"
 CSV=$OUT/results.csv
 PERIOD=1.6312
 # the large-step scheme (docs/method.md section 1.6): gamma from the relaxation time, shifting
-LS=$(sh scripts/large_step.sh pre)
+LS2=$(sh scripts/large_step.sh pre 2) LS3=$(sh scripts/large_step.sh pre 3)
 # its adaptive step (scripts/large_step.sh run L0: velocity Courant 0.2, the spring limit on the
 # pressure, no pressure-acceleration limit, dt_max from the spacing)
 large() { sh scripts/large_step.sh run "$1"; }
@@ -86,7 +86,7 @@ if [ "$QUICK" = 1 ]; then SPE="0.01" SPR="0.007"; else SPE="0.01 0.005" SPR="0.0
 END2=3.2624
 for l0 in $SPE; do
     model t2s_$l0 cases/tank2d_rigid.spec --set fluid.spacing=$l0
-    model t2l_$l0 cases/tank2d_rigid.spec --set fluid.spacing=$l0 $LS
+    model t2l_$l0 cases/tank2d_rigid.spec --set fluid.spacing=$l0 $LS2
     base=tank2d-l0=$l0
     run $base-shipped-dt1e-4 tank2d 2 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t2s_$l0 --set time.end=$END2 $S0
     [ "$QUICK" = 1 ] || run $base-large-dt1e-4 tank2d 2 $l0 large fixed:1e-4 tanh "$THREADS" 1 t2l_$l0 --set time.end=$END2 $S0
@@ -102,7 +102,7 @@ for l0 in $SPE; do
 done
 for l0 in $SPR; do
     for ramp in tanh none; do
-        model t2r_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS
+        model t2r_$l0$ramp cases/tank2d_rigid.spec --set fluid.spacing=$l0 --set motion.ramp=$ramp $LS2
         run tank2d-l0=$l0-ramp=$ramp-large-adaptive-3periods tank2d 2 $l0 large adaptive $ramp "$THREADS" 1 t2r_$l0$ramp \
             --set time.end=4.8936 $(large $l0) $S0
     done
@@ -115,21 +115,21 @@ done
 if [ "$QUICK" = 1 ]; then END3=0.4; else END3=$PERIOD; fi
 l0=0.02 base=tank3d-l0=0.02
 model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
-model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3
 run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
 run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 err $base-large-adaptive $base-shipped-dt1e-4
 # thread scaling on a scene big enough to share (the 2-D column is not)
 [ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 for rl in 3.1 2.1; do
-    model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS --set mps.re_laplacian=$rl
+    model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3 --set mps.re_laplacian=$rl
     run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $(large $l0) $S0
     err $base-large-adaptive-re_lap=$rl $base-shipped-dt1e-4
 done
 if [ "$QUICK" != 1 ]; then
     l0=0.01 base=tank3d-l0=0.01
     model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0
-    model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+    model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3
     run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=0.4 $S0
     run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$PERIOD $(large $l0) $S0
     err $base-large-adaptive $base-shipped-dt1e-4
@@ -140,7 +140,7 @@ fi
 # 0.01), and the 0.01 m run on one thread too (a scene big enough to share)
 if [ "$QUICK" = 1 ]; then SPN="0.02 0.01"; else SPN="0.02 0.01 0.007 0.005"; fi
 for l0 in $SPN; do
-    model t3n_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS
+    model t3n_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3
     run tank3d-scaling-l0=$l0 tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3n_$l0 --set time.end=0.4 $(large $l0) $S0
 done
 [ "$THREADS" -gt 1 ] && run tank3d-scaling-l0=0.01-1thread tank3d 3 0.01 large adaptive tanh 1 1 t3n_0.01 --set time.end=0.4 $(large 0.01) $S0
@@ -149,7 +149,7 @@ done
 if [ "$QUICK" = 1 ]; then END4=0.8; else END4=$PERIOD; fi
 l0=0.01
 model c2s cases/tank2d_e20.spec --set fluid.spacing=0.01
-model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS
+model c2l cases/tank2d_e20.spec --set fluid.spacing=0.01 $LS2
 run tank2d-e20-l0=0.01-shipped-dt1e-4 coupled 2 0.01 shipped fixed:1e-4 tanh "$THREADS" 1 c2s --set time.end=$END4 $S0
 run tank2d-e20-l0=0.01-large-adaptive coupled 2 0.01 large adaptive tanh "$THREADS" 1 c2l --set time.end=$END4 $(sh scripts/large_step.sh run 0.01 coupled) $S0
 err tank2d-e20-l0=0.01-large-adaptive tank2d-e20-l0=0.01-shipped-dt1e-4

@@ -65,7 +65,7 @@ def main(argv):
              "compare ratios within one report.\n" % (" QUICK=1" if quick else "", sh("date -u +%Y-%m-%d"), cpu,
                                                        os.cpu_count(), commit))
     L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
-             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9` for all fluid particles, `mps.surface_dense = 1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
+             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`, in 3-D for all fluid particles, `mps.surface_dense = 1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
              "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max 2e-3 s).  Errors "
              "(scripts/probe_error.py) are against the row named in `ref`, the shipped scheme at the paper's step: "
              "e_W the wave height at W (rms relative to its range), e_P the 10 ms window means of the pressure at "

@@ -1,7 +1,10 @@
 #!/bin/sh
 # large_step.sh - the large-step scheme's settings (docs/method.md section 1.6), one definition
 # for `make bench`, `make study SCHEME=large` and tests/test_large_step.sh.
-#   large_step.sh pre        the preprocessor's --set flags (model keys)
+#   large_step.sh pre DIM    the preprocessor's --set flags (model keys) for a DIM-D scene (2 or
+#                            3): mps.collision_wall_all only in 3-D, where bulk particles pushed
+#                            into the walls at impacts need it; in 2-D it costs corrections
+#                            (docs/results.md, "Films at the walls, and the adaptive step")
 #   large_step.sh run L0     the solver's --set flags for spacing L0 (m): the adaptive step,
 #                            dt_max = 0.2 l0 sqrt(rho / (rho g H)) at the tanks' still depth
 #                            H = 0.093 m (the spring limit, about 0.21 l0 s/m), at most 2e-3 s
@@ -9,11 +12,17 @@
 #                            the staggered coupling lags the wall by one step, and at 2e-3 s the
 #                            walls' vibration grows (docs/results.md, "Large steps with elastic walls")
 case ${1-} in
-pre) echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1 --set mps.collision_wall_all=yes" ;;
+pre)
+    case ${2-} in
+    2) cwa= ;;
+    3) cwa=" --set mps.collision_wall_all=yes" ;;
+    *) echo "large_step.sh: pre needs the scene's dimension, 2 or 3" >&2; exit 2 ;;
+    esac
+    echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1$cwa" ;;
 run)
     [ -n "${2-}" ] || { echo "large_step.sh: run needs the spacing L0 (m)" >&2; exit 2; }
     cap=2e-3; [ "${3-}" = coupled ] && cap=1e-3
     dt=$(awk -v l="$2" -v c="$cap" 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); printf "%.2g", d < c ? d : c }')
     echo "--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.cfl_pressure=0.3 --set time.dt_max=$dt" ;;
-*) echo "usage: large_step.sh pre | run L0 [coupled]" >&2; exit 2 ;;
+*) echo "usage: large_step.sh pre 2|3 | run L0 [coupled]" >&2; exit 2 ;;
 esac

@@ -3,7 +3,8 @@
 #    five times the paper's step, over 2 s: with the paper's scheme (fixed gamma = 0.01, no
 #    shifting) the run stops on particles leaving the tank (exit 1; measured at 1.34 s after 6,983
 #    wall-limit corrections): asserted, so the check below can fail; with the large-step scheme
-#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9 for all, surface_dense 1) it must hold: status
+#    (mps.gamma_time = 0.005 s, shifting 0.02, collision_distance_wall 0.9, surface_dense 1; in 3-D
+#    also collision_wall_all) it must hold: status
 #    ok, to 2 s, no wall-limit correction, none escaped, the sensor's mean over 1..2 s within 3 %
 #    of rho g (h - y) (the fluid checks' bound).  (At 1e-3 s this column, deeper than the tank,
 #    is at the sum-form gradient's spring limit: docs/method.md 1.6.)
@@ -15,8 +16,14 @@
 #    without cfl_pressure, at 0.01 m, 65 (docs/results.md).
 cd "$(dirname "$0")/.." && . tests/lib.sh
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
-LS=$(sh scripts/large_step.sh pre)
+LS=$(sh scripts/large_step.sh pre 2)
 S="--threads 1 --quiet --set time.snapshot_interval=0 --set time.checkpoint_steps=0"
+
+# the scheme's definition: collision_wall_all in 3-D only, the dimension required
+echo "$LS" | grep -q "surface_dense=1" && ! echo "$LS" | grep -q collision_wall_all &&
+    sh scripts/large_step.sh pre 3 | grep -q "collision_wall_all=yes" && ! sh scripts/large_step.sh pre 2>/dev/null &&
+    ok "large_step.sh pre: collision_wall_all in 3-D only; without the dimension it refuses" ||
+    ko "large_step.sh pre: collision_wall_all in 3-D only; without the dimension it refuses" "2-D: $LS; 3-D: $(sh scripts/large_step.sh pre 3)"
 
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hp.h5" -q
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hl.h5" -q $LS
