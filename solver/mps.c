@@ -345,6 +345,19 @@ static double max_disp(const mps_sys *s)
 
 /* ---- operators ---------------------------------------------------------------------- */
 
+/* The Laplacian-radius weight of pair (i, j) (eq. 6's kernel at re_lap), with the distance in *d
+ * and r = x_j - x_i; -1 for a pair that adds nothing: j not live, or beyond re_lap (tested on
+ * |r|^2 against re2_hi, re_lap^2 just above rounding, before the sqrt).  The kept pairs' values
+ * are dist()'s and kernel_w()'s, bit for bit. */
+static inline double lap_pair(const mps_sys *s, int i, int j, double re2_hi, double r[3], double *d)
+{
+    double d2;
+    if (!LIVE(s->type[j]) || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], s->par.dim, r)) > re2_hi)
+        return -1;
+    *d = sqrt(d2);
+    return kernel_w(*d, s->par.re_lap);
+}
+
 /* Viscous term nu <lap V>_i (eq. 6, Laplacian radius) plus gravity, for fluid particles. */
 static void explicit_accel(mps_sys *s)
 {
@@ -360,11 +373,9 @@ static void explicit_accel(mps_sys *s)
         const double *vi = &s->v[3 * i];
         for (nbr_off k = st[i]; k < st[i + 1]; k++) {
             int j = nb[k];
-            /* a pair beyond re_lap adds (v_j - v_i) 0: skipped before its sqrt */
-            double d2;
-            if (!LIVE(s->type[j]) || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], dim, r)) > re2_hi)
+            double d, w = lap_pair(s, i, j, re2_hi, r, &d); /* beyond re_lap it adds (v_j - v_i) 0 */
+            if (w < 0)
                 continue;
-            double w = kernel_w(sqrt(d2), p->re_lap);
             for (int q = 0; q < dim; q++)
                 a[q] += (s->v[3 * j + q] - vi[q]) * w;
         }
@@ -612,11 +623,9 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
              * no-op), so it is skipped before its sqrt */
             for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];
-                double d2;
-                if (!LIVE(s->type[j]) || (d2 = dist2(&s->x[3 * i], &s->x[3 * j], dim, r)) > re2_hi)
+                double d, wl = lap_pair(s, i, j, re2_hi, r, &d);
+                if (wl < 0)
                     continue;
-                double d = sqrt(d2);
-                double wl = kernel_w(d, p->re_lap);
                 diag += c * wl;
                 if (s->row[j] >= 0 && d * d < re2) {
                     bc[kk] = s->row[j];
