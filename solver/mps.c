@@ -593,11 +593,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
         nt = T;
         mps_asm *ab = &s->asmb[t];
         ab->r0 = (int)((long long)n * t / T), ab->r1 = (int)((long long)n * (t + 1) / T);
-        ab->oom = 0;
-        int *bc = ab->col;
+        int *bc = ab->col, oom = 0;
         double *bv = ab->val;
         size_t nz = 0, cap = ab->cap;
-        for (int ri = ab->r0; ri < ab->r1 && !ab->oom; ri++) {
+        for (int ri = ab->r0; ri < ab->r1 && !oom; ri++) {
             int i = s->slot[ri];
             size_t room = nz + (size_t)(st[i + 1] - st[i]) + 1;
             if (room > cap) {
@@ -611,7 +610,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
                 if (nv)
                     bv = nv;
                 if (!nc || !nv) {
-                    ab->oom = 1;
+                    oom = 1;
                     break;
                 }
                 cap = c2;
@@ -654,7 +653,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
             s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
         }
-        ab->col = bc, ab->val = bv, ab->cap = cap, ab->nz = nz;
+        ab->col = bc, ab->val = bv, ab->cap = cap, ab->nz = nz, ab->oom = oom;
     }
     for (int t = 0; t < nt; t++)
         if (s->asmb[t].oom)

@@ -79,20 +79,22 @@ static double dot(const ppe_sys *s, const double *a, const double *b)
     return sum;
 }
 
+/* z_i = (M^-1 r)_i: Jacobi (precond 1) divides by the diagonal, stored first in each row */
+static inline double precond_row(const ppe_sys *s, int precond, const double *r, int i)
+{
+    return precond == 1 ? r[i] / s->val[s->rowptr[i]] : r[i];
+}
+
 static void precondition(const ppe_sys *s, int precond, const double *r, double *z)
 {
-    const int64_t *rp = s->rowptr;
-    const double *val = s->val;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < s->n; i++)
-        z[i] = precond == 1 ? r[i] / val[rp[i]] : r[i];
+        z[i] = precond_row(s, precond, r, i);
 }
 
 int ppe_pcg(ppe_sys *s, const double *b, double *x, double tol, int maxit, int precond, double *relres)
 {
     int n = s->n;
-    const int64_t *rp = s->rowptr;
-    const double *val = s->val;
     double *r = s->r, *z = s->z, *d = s->d, *q = s->q;
     double bnorm = sqrt(dot(s, b, b));
     if (n == 0 || bnorm == 0) {
@@ -132,7 +134,7 @@ int ppe_pcg(ppe_sys *s, const double *b, double *x, double tol, int maxit, int p
             for (int i = k * PPE_BLOCK; i < i1; i++) {
                 x[i] += alpha * d[i];
                 r[i] -= alpha * q[i];
-                z[i] = precond == 1 ? r[i] / val[rp[i]] : r[i];
+                z[i] = precond_row(s, precond, r, i);
                 rr += r[i] * r[i];
                 rzk += r[i] * z[i];
             }
