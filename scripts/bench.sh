@@ -126,6 +126,16 @@ for rl in 3.1 2.1; do
     run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $(large $l0) $S0
     err $base-large-adaptive-re_lap=$rl $base-shipped-dt1e-4
 done
+# the step's own error, apart from the scheme's: the large-step scheme at a small fixed step is
+# the reference of its adaptive step at the rule's dt_max (4e-3 s here) and at smaller caps, over
+# four periods (impacts included; QUICK: the first 0.4 s)
+if [ "$QUICK" = 1 ]; then ENDS=0.4 tag=; else ENDS=6.5248 tag=-4periods; fi
+run $base$tag-large-dt2.5e-4 tank3d 3 $l0 large fixed:2.5e-4 tanh "$THREADS" 1 t3l_$l0 --set time.end=$ENDS --set time.dt=2.5e-4 $S0
+for dm in 2e-3 3e-3 $(large $l0 | sed 's/.*dt_max=//'); do
+    run $base$tag-large-adaptive-dt_max=$dm tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$ENDS \
+        $(large $l0) --set time.dt_max=$dm $S0
+    err $base$tag-large-adaptive-dt_max=$dm $base$tag-large-dt2.5e-4
+done
 if [ "$QUICK" != 1 ]; then
     l0=0.01 base=tank3d-l0=0.01
     model t3s_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0

@@ -66,7 +66,7 @@ def main(argv):
                                                        os.cpu_count(), commit))
     L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
              "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`, in 3-D for all fluid particles, `mps.surface_dense = 1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
-             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max 2e-3 s).  Errors "
+             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max the spring limit at rest, 0.21 l0 s/m, at most 2e-3 s or 0.2 l0 s/m).  Errors "
              "(scripts/probe_error.py) are against the row named in `ref`, the shipped scheme at the paper's step: "
              "e_W the wave height at W (rms relative to its range), e_P the 10 ms window means of the pressure at "
              "P (rms relative to the largest, and the worst per-period peak), e_D the worst wall deflection at "
@@ -94,6 +94,19 @@ def main(argv):
             L.append("- %s: %s, %s corrections, %s escaped, %s steps (dt %s..%s s), %s s" % (
                 r["name"], r["status"], r["wall_corrections"], r["escaped"], r["steps"], fmt(num(r, "dt_min_s")),
                 fmt(num(r, "dt_max_s")), fmt(num(r, "wall_s"), "%.1f")))
+        L.append("")
+    steps = [r for r in rows if "-large-adaptive-dt_max=" in r["name"]]
+    if steps:
+        L.append("## The step's own error: the adaptive step's cap\n")
+        L.append("The rigid 3-D tank at l0 = 0.02 m, the large-step scheme at its adaptive step with `time.dt_max` as "
+                 "named (the rule, `scripts/large_step.sh run 0.02`, gives 4e-3 s; 2e-3 s was its cap before), against the same scheme at a fixed "
+                 "2.5e-4 s: the error of the step alone, without the scheme's against the paper's.\n")
+        L.append("| run | wall s | steps | dt s | corrections | e_W | e_P rms | e_P peak |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for r in steps:
+            L.append("| %s | %s | %s | %s..%s | %s | %s | %s | %s |" % (
+                r["name"], fmt(num(r, "wall_s"), "%.2f"), r["steps"], fmt(num(r, "dt_min_s")), fmt(num(r, "dt_max_s")),
+                r["wall_corrections"], fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak"))))
         L.append("")
     L.append("## The shipped defaults\n")
     L.append("The shipped cases keep the paper's scheme at dt = 1e-4 s: it is the paper's method and the reference "
@@ -165,9 +178,9 @@ def main(argv):
         L.append("## Cost against the particle count\n")
         L.append("The rigid 3-D tank's first 0.4 s, the large-step scheme at its adaptive step.  The cost of a simulated "
                  "second is the cost of a step times the steps: at a step bound by the velocity Courant number and the "
-                 "spring limit (both proportional to l0), the steps of a simulated second grow as N^(1/3) once dt_max "
-                 "falls below its 2e-3 s cap (l0 < 0.0095 m), so cost per simulated second grows at least as N^(4/3) "
-                 "there even when a step's cost per particle stays constant.  Both slopes are given.\n")
+                 "spring limit (both proportional to l0), the steps of a simulated second grow as 1/l0, N^(1/3) in the "
+                 "fluid's count, so cost per simulated second grows at least as N^(4/3) even when a step's cost per "
+                 "particle stays constant.  Both slopes are given.\n")
         L.append("| l0 m | particles N | steps | PPE it | wall s | s per simulated s | us per particle-step | slope of s per simulated s | slope of s per step |")
         L.append("|---|---|---|---|---|---|---|---|---|")
         prev = None

@@ -24,6 +24,13 @@ echo "$LS" | grep -q "surface_dense=1" && ! echo "$LS" | grep -q collision_wall_
     sh scripts/large_step.sh pre 3 | grep -q "collision_wall_all=yes" && ! sh scripts/large_step.sh pre 2>/dev/null &&
     ok "large_step.sh pre: collision_wall_all in 3-D only; without the dimension it refuses" ||
     ko "large_step.sh pre: collision_wall_all in 3-D only; without the dimension it refuses" "2-D: $LS; 3-D: $(sh scripts/large_step.sh pre 3)"
+# the adaptive step's largest step: the spring limit at rest, 0.21 l0 s/m, at most 2e-3 s or 0.2 l0
+# s/m, whichever is larger (the steps measured to hold), 1e-3 s with elastic walls
+dtm() { sh scripts/large_step.sh run "$@" | sed 's/.*time.dt_max=//'; }
+got="$(dtm 0.02) $(dtm 0.01) $(dtm 0.007) $(dtm 0.004) $(dtm 0.02 coupled) $(dtm 0.004 coupled)"
+[ "$got" = "0.004 0.002 0.0015 0.00084 0.001 0.00084" ] &&
+    ok "large_step.sh run: dt_max 4e-3 / 2e-3 / 1.5e-3 / 8.4e-4 s at l0 = 0.02 / 0.01 / 0.007 / 0.004 m, 1e-3 s at most with elastic walls" ||
+    ko "large_step.sh run: dt_max at l0 = 0.02 / 0.01 / 0.007 / 0.004 m and coupled" "got $got"
 
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hp.h5" -q
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hl.h5" -q $LS
