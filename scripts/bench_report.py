@@ -57,7 +57,7 @@ def main(argv):
     rows = list(csv.DictReader(open(argv[1])))
     out, quick = argv[2], argv[3] == "1"
     cpu = sh("lscpu | sed -n 's/^Model name: *//p'") or platform.processor()
-    commit = sh("git rev-parse --short HEAD") + (" (modified)" if sh("git status --porcelain -uno") else "")
+    commit = sh("git rev-parse --short HEAD") + (" (modified)" if sh("git status --porcelain -uno -- . ':!bench'") else "")
     L = []
     L.append("# Benchmark: speed against error%s\n" % (" (QUICK=1)" if quick else ""))
     L.append("Written by `make bench%s` (scripts/bench.sh, scripts/bench_report.py) on %s; %s, %s cores; "
