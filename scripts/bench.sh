@@ -110,7 +110,8 @@ done
 
 # ---- the rigid 3-D tank ----
 # QUICK: the first 0.4 s at l0 = 0.02 m; full: one roll period at 0.02 m (the shipped scheme at
-# dt = 1e-4 s the reference), the Laplacian radius 4.0 (shipped) against 3.1 and 2.1 l0, and at
+# dt = 1e-4 s the reference), the Laplacian radius 3.1 l0 (the large-step scheme's) against 4.0
+# (the paper's, the cases' own) and 2.1 l0, and at
 # 0.01 m the large-step scheme's period against the shipped scheme's first 0.4 s
 if [ "$QUICK" = 1 ]; then END3=0.4; else END3=$PERIOD; fi
 l0=0.02 base=tank3d-l0=0.02
@@ -121,7 +122,7 @@ run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 -
 err $base-large-adaptive $base-shipped-dt1e-4
 # thread scaling on a scene big enough to share (the 2-D column is not)
 [ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
-for rl in 3.1 2.1; do
+for rl in 4.0 2.1; do
     model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3 --set mps.re_laplacian=$rl
     run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $(large $l0) $S0
     err $base-large-adaptive-re_lap=$rl $base-shipped-dt1e-4
@@ -154,6 +155,9 @@ for l0 in $SPN; do
     run tank3d-scaling-l0=$l0 tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3n_$l0 --set time.end=0.4 $(large $l0) $S0
 done
 [ "$THREADS" -gt 1 ] && run tank3d-scaling-l0=0.01-1thread tank3d 3 0.01 large adaptive tanh 1 1 t3n_0.01 --set time.end=0.4 $(large 0.01) $S0
+# and with the paper's 4.0 l0 Laplacian (the particle-steps target of issue 16; not in the slopes)
+model t3n_0.01_rl4.0 cases/tank3d_rigid.spec --set fluid.spacing=0.01 $LS3 --set mps.re_laplacian=4.0
+run tank3d-scaling-l0=0.01-re_lap=4.0 tank3d 3 0.01 large adaptive tanh "$THREADS" 1 t3n_0.01_rl4.0 --set time.end=0.4 $(large 0.01) $S0
 
 # ---- a coupled tank: the 2-D strip at E = 20 MPa (errors: the wall's deflection at A-F) ----
 if [ "$QUICK" = 1 ]; then END4=0.8; else END4=$PERIOD; fi

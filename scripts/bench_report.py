@@ -173,7 +173,7 @@ def main(argv):
 
     # cost against the particle count: log-log slopes between consecutive spacings
     sc = sorted([r for r in rows if r["name"].startswith("tank3d-scaling-l0=") and not r["name"].endswith("thread")
-                 and r["status"] == "ok"], key=lambda r: num(r, "particles"))
+                 and "re_lap" not in r["name"] and r["status"] == "ok"], key=lambda r: num(r, "particles"))
     if len(sc) >= 2:
         L.append("## Cost against the particle count\n")
         L.append("The rigid 3-D tank's first 0.4 s, the large-step scheme at its adaptive step.  The cost of a simulated "

@@ -4,7 +4,10 @@
 #   large_step.sh pre DIM    the preprocessor's --set flags (model keys) for a DIM-D scene (2 or
 #                            3): mps.collision_wall_all only in 3-D, where bulk particles pushed
 #                            into the walls at impacts need it; in 2-D it costs corrections
-#                            (docs/results.md, "Films at the walls, and the adaptive step")
+#                            (docs/results.md, "Films at the walls, and the adaptive step"); in
+#                            3-D the Laplacian radius 3.1 l0, the 2-D cases' own, for the paper's
+#                            4.0 l0: 1.4 times faster, a quieter pressure, the probes within the
+#                            runs' spread (docs/results.md, "The Laplacian radius in 3-D")
 #   large_step.sh run L0     the solver's --set flags for spacing L0 (m): the adaptive step,
 #                            dt_max = 0.2 l0 sqrt(rho / (rho g H)) at the tanks' still depth
 #                            H = 0.093 m (the spring limit at rest, about 0.21 l0 s/m), at most
@@ -18,7 +21,7 @@ case ${1-} in
 pre)
     case ${2-} in
     2) cwa= ;;
-    3) cwa=" --set mps.collision_wall_all=yes" ;;
+    3) cwa=" --set mps.collision_wall_all=yes --set mps.re_laplacian=3.1" ;;
     *) echo "large_step.sh: pre needs the scene's dimension, 2 or 3" >&2; exit 2 ;;
     esac
     echo "--set mps.gamma_time=0.005 --set mps.shifting=0.02 --set mps.collision_distance_wall=0.9 --set mps.surface_dense=1$cwa" ;;
