@@ -28,6 +28,9 @@
 #                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall (in
 #                3-D for every fluid particle), surface_dense, in 3-D the 3.1 l0 Laplacian; the adaptive step, dt_max 0.21 l0 s/m up to max(2e-3 s, 0.2 l0 s/m), 1e-3 s with
 #                elastic walls), about ten times faster  (shipped)
+#   PRE_SET      more preprocessor flags for every case, after the scheme's, e.g.    (none)
+#                "--set mps.re_laplacian=4.0" (the large-step scheme with the paper's 3-D
+#                Laplacian radius); changing it rebuilds the models
 #   PLOTS        png or svg                                            (png)
 #   VTK_FROM, VTK_TO, VTK_EVERY  ParaView files only for snapshots in [VTK_FROM, VTK_TO] s, every
 #                VTK_EVERY-th of them (mpsfem-post vtk --from --to --every)   (all)
@@ -48,6 +51,7 @@ CASES_DIR    ?= cases
 PERIOD       ?= 1.6312
 PLOTS        ?= png
 SCHEME       ?= shipped
+PRE_SET      ?=
 VTK_FROM     ?=
 VTK_TO       ?=
 VTK_EVERY    ?=
@@ -72,7 +76,7 @@ study: $(STUDY_DIR)/report.md
 # (so Make reruns exactly what they affect).
 $(STUDY_DIR)/%/model.params: FORCE
 	@mkdir -p $(@D)
-	@v="spacing=$(call study_spacing,$*) scheme=$(SCHEME)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
+	@v="spacing=$(call study_spacing,$*) scheme=$(SCHEME)$(if $(strip $(PRE_SET)), set=$(strip $(PRE_SET)))"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
 $(STUDY_DIR)/%/run.params: FORCE
 	@mkdir -p $(@D)
 	@v="end=$(call study_end,$*)"; [ -f $@ ] && [ "$$(cat $@)" = "$$v" ] || echo "$$v" > $@
@@ -87,7 +91,7 @@ $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(B
 	@echo "study: preprocessing $* (l0 = $(call study_spacing,$*) m)"
 	@rm -rf $(@D)/run $(@D)/run.done
 	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*) \
-	    $(call study_pre_scheme,$*)
+	    $(call study_pre_scheme,$*) $(PRE_SET)
 
 # solver: fresh, or --resume when the folder holds a checkpoint of this model (the run's
 # spec.txt holds its step settings, SCHEME's among them: a resume sets only the end and the

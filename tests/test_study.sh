@@ -84,3 +84,9 @@ STUDY=ls STUDY_CASES=tank2d_rigid make --no-print-directory study STUDY_ROOT="$T
     grep -q "preprocessing tank2d_rigid" "$TMP/l2.log" && [ "$(spec "$TMP/l/ls/tank2d_rigid/run/spec.txt" gamma_time)" = 0 ] &&
     ok "tiny study: SCHEME back to shipped rebuilds the model and reruns" ||
     ko "tiny study: SCHEME back to shipped rebuilds the model and reruns" "$(tail -3 "$TMP/l2.log")"
+# PRE_SET: more preprocessor flags reach the model, after the scheme's; changing it rebuilds
+STUDY=ls STUDY_CASES=tank2d_rigid make --no-print-directory study STUDY_ROOT="$TMP/l" SCHEME=large PRE_SET="--set mps.re_laplacian=2.1" \
+    >"$TMP/l3.log" 2>&1 && grep -q "preprocessing tank2d_rigid" "$TMP/l3.log" &&
+    [ "$(spec "$TMP/l/ls/tank2d_rigid/run/spec.txt" re_laplacian)" = 2.1 ] && [ "$(spec "$TMP/l/ls/tank2d_rigid/run/spec.txt" gamma_time)" = 0.005 ] &&
+    ok "tiny study: PRE_SET reaches the model after the scheme's flags, and rebuilds it" ||
+    ko "tiny study: PRE_SET reaches the model after the scheme's flags, and rebuilds it" "$(tail -3 "$TMP/l3.log")"
