@@ -6,8 +6,9 @@
 #                            into the walls at impacts need it; in 2-D it costs corrections
 #                            (docs/results.md, "Films at the walls, and the adaptive step"); in
 #                            3-D the Laplacian radius 3.1 l0, the 2-D cases' own, for the paper's
-#                            4.0 l0: 1.4 times faster, a quieter pressure, the probes within the
-#                            runs' spread (docs/results.md, "The Laplacian radius in 3-D")
+#                            4.0 l0: 1.3-1.4 times faster, a quieter pressure in the rigid tank,
+#                            the probes within the runs' spread (docs/results.md, "The Laplacian
+#                            radius in 3-D")
 #   large_step.sh run L0     the solver's --set flags for spacing L0 (m): the adaptive step,
 #                            dt_max = 0.2 l0 sqrt(rho / (rho g H)) at the tanks' still depth
 #                            H = 0.093 m (the spring limit at rest, about 0.21 l0 s/m), at most
