@@ -6,7 +6,7 @@
 #                            into the walls at impacts need it; in 2-D it costs corrections
 #                            (docs/results.md, "Films at the walls, and the adaptive step"); in
 #                            3-D the Laplacian radius 3.1 l0, the 2-D cases' own, for the paper's
-#                            4.0 l0: 1.3-1.4 times faster, a quieter pressure in the rigid tank,
+#                            4.0 l0: 1.3-1.6 times faster, a quieter pressure in the rigid tank,
 #                            the probes within the runs' spread (docs/results.md, "The Laplacian
 #                            radius in 3-D")
 #   large_step.sh run L0     the solver's --set flags for spacing L0 (m): the adaptive step,
