@@ -26,8 +26,9 @@
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
 #   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
 #                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall (in
-#                3-D for every fluid particle), surface_dense, in 3-D the 3.1 l0 Laplacian; the adaptive step, dt_max 0.21 l0 s/m up to max(2e-3 s, 0.2 l0 s/m), 1e-3 s with
-#                elastic walls), about ten times faster  (shipped)
+#                3-D for every fluid particle), surface_dense, in 3-D the 3.1 l0 Laplacian;
+#                the adaptive step, dt_max 0.21 l0 s/m up to max(2e-3 s, 0.2 l0 s/m), 1e-3 s
+#                with elastic walls), about ten times faster  (shipped)
 #   PRE_SET      more preprocessor flags for every case, after the scheme's, e.g.    (none)
 #                "--set mps.re_laplacian=4.0" (the large-step scheme with the paper's 3-D
 #                Laplacian radius); changing it rebuilds the models
