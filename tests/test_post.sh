@@ -449,3 +449,31 @@ for n in ('vd_decay', 'vd_steady'):
 echo "$out" | awk '$1 == "vd_decay" { a = ($2 == 3 && $3 == 3) } $1 == "vd_steady" { b = ($2 == 3 && $3 == 0) } END { exit !(a && b) }' &&
     ok "study_report.py: a ringing that decays after each impact reads so at all three; a steady one at none" ||
     ko "study_report.py vibration decay on synthetic records" "$out"
+
+# ---- scripts/column_packing.py on synthetic 2-D columns (20 x 30 at l0 = 5 mm, h = 0.15 m):
+# the lattice under rho g (h - y) reads shrink 0, G / (rho g) 1, P = 0 at the top, P/hydro 1;
+# the same mass 2 % shorter (y * 0.98, rho / 0.98) reads shrink 0.02, G 1.0204, 0.6 l0 and
+# P/hydro (0.147 - y) / (0.98 (0.15 - y))
+/usr/bin/python3 - "$TMP" <<'PY'
+import os, sys, h5py, numpy
+l0, rho, g = 0.005, 998.0, 9.81
+i, j = numpy.meshgrid(numpy.arange(20), numpy.arange(30))
+x0 = numpy.zeros((600, 3)); x0[:, 0] = (i.ravel() + 0.5) * l0; x0[:, 1] = (j.ravel() + 0.5) * l0
+for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98)):
+    os.makedirs(sys.argv[1] + "/" + name + "/snap")
+    open(sys.argv[1] + "/" + name + "/spec.txt", "w").write("[fluid]\ndensity = 998\ngravity = 9.81\n")
+    for k, t in enumerate((0.0, 0.5)):
+        x = x0.copy(); s = f if k else 1.0; x[:, 1] *= s
+        with h5py.File(sys.argv[1] + "/%s/snap/snap_%06d.h5" % (name, k), "w") as h:
+            h.attrs["dim"] = numpy.array([2], "i4"); h.attrs["time"] = numpy.array([t])
+            h["position"] = x; h["type"] = numpy.zeros(600, "i4")
+            h["pressure"] = rho / s * g * (0.15 * s - x[:, 1])
+PY
+out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" 2>&1)
+echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
+    $1 == "mean:" { m++; q = 0; for (k = 2; k <= NF; k++) if ($k ~ /^-?[0-9.]+$/) v[++q] = $k
+        ok[m] = q == 6; for (k = 1; k <= 6; k++) ok[m] = ok[m] && near(v[k], e[m, k]) }
+    BEGIN { split("0 1 0 1 1 1", a); split("0.02 1.0204 0.6 0.9932 0.9796 0.9388", b); for (k = 1; k <= 6; k++) { e[1, k] = a[k]; e[2, k] = b[k] } }
+    END { exit !(m == 2 && ok[1] && ok[2]) }' &&
+    ok "column_packing.py: a lattice column at hydrostatic reads 0 / 1 / 0 l0; the same mass 2 % shorter 0.02 / 1.0204 / 0.6 l0" ||
+    ko "column_packing.py on synthetic columns" "$out"
