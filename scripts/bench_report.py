@@ -57,7 +57,9 @@ def main(argv):
     rows = list(csv.DictReader(open(argv[1])))
     out, quick = argv[2], argv[3] == "1"
     cpu = sh("lscpu | sed -n 's/^Model name: *//p'") or platform.processor()
-    commit = sh("git rev-parse --short HEAD") + (" (modified)" if sh("git status --porcelain -uno -- . ':!bench'") else "")
+    # BENCH_COMMIT: the commit the runs were made on, when the report is remade elsewhere
+    commit = os.environ.get("BENCH_COMMIT") or (
+        sh("git rev-parse --short HEAD") + (" (modified)" if sh("git status --porcelain -uno -- . ':!bench'") else ""))
     L = []
     L.append("# Benchmark: speed against error%s\n" % (" (QUICK=1)" if quick else ""))
     L.append("Written by `make bench%s` (scripts/bench.sh, scripts/bench_report.py) on %s; %s, %s cores; "
@@ -180,21 +182,30 @@ def main(argv):
                  "second is the cost of a step times the steps: at a step bound by the velocity Courant number and the "
                  "spring limit (both proportional to l0), the steps of a simulated second grow as 1/l0, N^(1/3) in the "
                  "fluid's count, so cost per simulated second grows at least as N^(4/3) even when a step's cost per "
-                 "particle stays constant.  Both slopes are given.\n")
-        L.append("| l0 m | particles N | steps | PPE it | wall s | s per simulated s | us per particle-step | slope of s per simulated s | slope of s per step |")
-        L.append("|---|---|---|---|---|---|---|---|---|")
+                 "particle stays constant.  Both slopes are given.  Two counts: N, every particle (in this tank mostly "
+                 "the walls' and dummies', which grow as 1/l0^2 with the walls' area), and N_f, the fluid's (1/l0^3); "
+                 "the walls no fluid reaches are never solved, the wetted walls' rows grow as 1/l0^2.  The N^(4/3) floor is "
+                 "in N_f.\n")
+        L.append("| l0 m | particles N | fluid N_f | steps | PPE it | wall s | s per simulated s | us per particle-step "
+                 "| slope of s per simulated s, in N | in N_f | slope of s per step, in N |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
         prev = None
         for r in sc:
-            n, w, st, te = num(r, "particles"), num(r, "wall_s"), num(r, "steps"), num(r, "t_end_s")
+            n, nf, w, st, te = num(r, "particles"), num(r, "fluid_particles"), num(r, "wall_s"), num(r, "steps"), num(r, "t_end_s")
             cps, cst = w / te, w / st
-            sl = ("%.2f" % (math.log(cps / prev[0]) / math.log(n / prev[2])), "%.2f" % (math.log(cst / prev[1]) / math.log(n / prev[2]))) if prev else ("", "")
-            L.append("| %s | %d | %d | %s | %.1f | %.1f | %.2f | %s | %s |" % (r["l0_m"], n, st, r["ppe_iter_mean"], w, cps,
-                                                                         1e6 * w / (n * st), sl[0], sl[1]))
-            prev = (cps, cst, n)
+            sl = ("%.2f" % (math.log(cps / prev[0]) / math.log(n / prev[2])),
+                  "%.2f" % (math.log(cps / prev[0]) / math.log(nf / prev[3])),
+                  "%.2f" % (math.log(cst / prev[1]) / math.log(n / prev[2]))) if prev else ("", "", "")
+            L.append("| %s | %d | %d | %d | %s | %.1f | %.1f | %.2f | %s | %s | %s |" % (
+                r["l0_m"], n, nf, st, r["ppe_iter_mean"], w, cps, 1e6 * w / (n * st), sl[0], sl[1], sl[2]))
+            prev = (cps, cst, n, nf)
         a, b = sc[0], sc[-1]
-        L.append("\nOver the whole range: cost per simulated second as N^%.2f, cost per step as N^%.2f.\n" % (
-            math.log((num(b, "wall_s") / num(b, "t_end_s")) / (num(a, "wall_s") / num(a, "t_end_s"))) / math.log(num(b, "particles") / num(a, "particles")),
-            math.log((num(b, "wall_s") / num(b, "steps")) / (num(a, "wall_s") / num(a, "steps"))) / math.log(num(b, "particles") / num(a, "particles"))))
+
+        def slope(key, cnt):
+            return math.log((num(b, "wall_s") / num(b, key)) / (num(a, "wall_s") / num(a, key))) / math.log(num(b, cnt) / num(a, cnt))
+        L.append("\nOver the whole range: cost per simulated second as N^%.2f (N_f^%.2f), cost per step as N^%.2f "
+                 "(N_f^%.2f).\n" % (slope("t_end_s", "particles"), slope("t_end_s", "fluid_particles"),
+                                      slope("steps", "particles"), slope("steps", "fluid_particles")))
 
     # the error-against-cost plot
     pts = [(num(r, "wall_s"), err_of(r), r["name"], i in front) for i, r in enumerate(rows)]
