@@ -148,6 +148,12 @@ static const spec_keydef KEYS[] = {
   "CFL limit); each is counted (summary: dt_clamped) and warned, one more stops the run (exit 1).  0: the first "
   "clamped step stops it (the dam break, full run, steps down to 65 dt_min; the deep tank stays at dt_max)"},
  {"time", "dt_max", SPEC_REAL, "s", 1e-9, 1, "1e-3", NULL, SPEC_RUNTIME, "largest adaptive step"},
+ {"time", "structure_rho_inf", SPEC_REAL, "-", 0, 1, "1", NULL, SPEC_RUNTIME,
+  "the structures' time integrator: 1 is the paper's Newmark average acceleration, which damps no mode; below 1 "
+  "the generalized-alpha method (Chung & Hulbert 1993) with this spectral radius at infinite frequency: second "
+  "order like Newmark, the modes far above 1/dt lose all but this fraction of their amplitude each step, those "
+  "far below it almost nothing.  The staggered coupling at large steps feeds the walls' modes near 1/dt "
+  "(docs/results.md, \"Numerical damping of the walls' chatter\")"},
  {"time", "output_interval", SPEC_REAL, "s", 0, 1e6, "0.001", NULL, SPEC_RUNTIME, "probe sampling interval"},
  {"time", "snapshot_interval", SPEC_REAL, "s", 0, 1e6, "0.05", NULL, SPEC_RUNTIME,
   "particle snapshot interval; 0: none"},

@@ -17,7 +17,10 @@
 #                            error"); printed to two digits
 #   large_step.sh run L0 coupled   the same for a scene with elastic walls, dt_max at most 1e-3 s:
 #                            the staggered coupling lags the wall by one step, and at 2e-3 s the
-#                            walls' vibration grows (docs/results.md, "Large steps with elastic walls")
+#                            walls' vibration grows (docs/results.md, "Large steps with elastic walls");
+#                            and the plates' generalized-alpha integrator with rho_inf = 0.5: at these
+#                            steps Newmark's undamped plates chatter near 1/dt (docs/results.md,
+#                            "Numerical damping of the walls' chatter")
 case ${1-} in
 pre)
     case ${2-} in
@@ -31,6 +34,7 @@ run)
     coupled=0; [ "${3-}" = coupled ] && coupled=1
     dt=$(awk -v l="$2" -v k="$coupled" 'BEGIN { d = 0.2 * l * sqrt(1 / (9.81 * 0.093)); c = k ? 1e-3 : (0.2 * l > 2e-3 ? 0.2 * l : 2e-3)
                                                printf "%.2g", d < c ? d : c }')
-    echo "--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.cfl_pressure=0.3 --set time.dt_max=$dt" ;;
+    ga=; [ $coupled = 1 ] && ga=" --set time.structure_rho_inf=0.5"
+    echo "--set time.adaptive=yes --set time.cfl=0.2 --set time.cfl_accel=0 --set time.cfl_pressure=0.3$ga --set time.dt_max=$dt" ;;
 *) echo "usage: large_step.sh pre 2|3 | run L0 [coupled]" >&2; exit 2 ;;
 esac

@@ -308,7 +308,8 @@ mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **ou
         q->face = q->baffle ? p->origin[a] : p->normal_sign < 0 ? cp->in_lo[a] : cp->in_hi[a];
         plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
                         .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
-                        .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2};
+                        .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2,
+                        .gen_alpha = c->structure_rho_inf < 1.0, .rho_inf = c->structure_rho_inf};
         for (int q2 = 0; q2 < 4; q2++)
             d.edge[q2] = q2 < p->nedges ? (plate_edge)p->edge[q2] : PLATE_CLAMPED;
         st = plate_new(&d, dt, &q->pl, e);
@@ -619,9 +620,8 @@ void couple_get_state(const couple *cp, double *buf)
 {
     for (int k = 0; k < cp->nplate; k++) {
         const cplate *q = &cp->p[k];
-        size_t nd = plate_state_len(q->pl) / 3;
-        plate_get_state(q->pl, buf, buf + nd, buf + 2 * nd);
-        buf += 3 * nd;
+        plate_get_state(q->pl, buf);
+        buf += plate_state_len(q->pl);
         *buf++ = q->wmax, *buf++ = q->e_prev, *buf++ = q->grow;
     }
 }
@@ -633,9 +633,8 @@ mf_status couple_set_state(couple *cp, const double *buf, size_t n, mf_err *e)
                       couple_state_len(cp));
     for (int k = 0; k < cp->nplate; k++) {
         cplate *q = &cp->p[k];
-        size_t nd = plate_state_len(q->pl) / 3;
-        MF_CHECK(e, plate_set_state(q->pl, buf, buf + nd, buf + 2 * nd, e));
-        buf += 3 * nd;
+        MF_CHECK(e, plate_set_state(q->pl, buf, e));
+        buf += plate_state_len(q->pl);
         q->wmax = buf[0], q->e_prev = buf[1], q->grow = buf[2];
         buf += WATCH;
         if (!(q->wmax >= 0) || !(q->e_prev >= 0) || !(q->grow >= 0 && q->grow <= COUPLE_GROWTH_STEPS))

@@ -43,7 +43,9 @@ struct plate {
     double Ke[256], Me[256], Pe[64]; /* element stiffness, mass, load matrices (beams: 4x4, 4x2) */
     double dt;                /* the step Keff is factored for */
     double a0, a1, a2, a3, a4, a5, a6, a7; /* Newmark constants, docs/method.md section 2 */
+    double am, af;            /* generalized-alpha weights alpha_m, alpha_f (0, 0: Newmark) */
     double *y, *v, *a;        /* [nfree] displacement, velocity, acceleration */
+    double *Fp;               /* [nfree] generalized-alpha: the load of the last step */
     double *F;                /* [ndof] load workspace */
     cholmod_common c;
     cholmod_sparse *K, *M;    /* upper triangles (stype 1), free dofs */
@@ -136,6 +138,8 @@ static mf_status check_desc(const plate_desc *d, const double *dt, mf_err *e)
                 && d->edge[k] != PLATE_PINNED)
                 add_problem(buf, cap, &n, "edge %s = %d (need clamped 0, free 1 or pinned 2)",
                             edge_name(d, k), (int)d->edge[k]);
+    if (d->gen_alpha && !(d->rho_inf >= 0.0 && d->rho_inf <= 1.0))
+        add_problem(buf, cap, &n, "rho_inf = %g (need 0 <= rho_inf <= 1)", d->rho_inf);
     if (dt && !positive(*dt))
         add_problem(buf, cap, &n, "time step dt = %g s (need > 0)", *dt);
     if (n > 0)
@@ -288,6 +292,8 @@ static mf_status build_system(plate *p, mf_err *e)
     p->a = mf_calloc(e, (size_t)p->nfree, sizeof *p->a, "plate acceleration");
     if (!p->y || !p->v || !p->a)
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    if (d->gen_alpha && !(p->Fp = mf_calloc(e, (size_t)p->nfree, sizeof *p->Fp, "plate last load")))
+        return mf_err_frame(e, __FILE__, __LINE__, __func__);
     p->b = dense(p);
     p->u1 = dense(p);
     p->u2 = dense(p);
@@ -386,12 +392,27 @@ static double dof_value(const plate *p, const double *red, int i)
 
 /* ---- public interface ---- */
 
-/* Newmark constants for the step dt, and Keff = K + a0 M + a1 (r1 M + r2 K) factored: fresh
- * (analyze + factorize) when there is no factor yet, else numerically only, on the same
- * symbolic analysis (Keff's pattern never changes). */
+/* Newmark constants for the step dt, and Keff factored: fresh (analyze + factorize) when
+ * there is no factor yet, else numerically only, on the same symbolic analysis (Keff's
+ * pattern never changes).  Generalized-alpha (Chung & Hulbert 1993, docs/method.md section 2)
+ * solves M y''(n+1-am) + C y'(n+1-af) + K y(n+1-af) = F(n+1-af), x(n+1-a) = (1-a) x(n+1) + a x(n),
+ * with the Newmark relations for y(n+1), y'(n+1) at
+ *   am = (2 rho - 1) / (rho + 1), af = rho / (rho + 1), gamma = 1/2 - am + af,
+ *   beta = (1 - am + af)^2 / 4:
+ * second order, unconditionally stable, its amplification tending to rho_inf at dt omega -> inf,
+ * so Keff = ((1-am) a0 + (1-af) a1 r1) M + (1-af) (1 + a1 r2) K.  Newmark's average
+ * acceleration is am = af = 0, beta = 1/4, gamma = 1/2: Keff = K + a0 M + a1 (r1 M + r2 K). */
 static mf_status newmark_factor(plate *p, double dt, mf_err *e)
 {
-    const double beta = 0.25, gamma = 0.5;
+    double beta = 0.25, gamma = 0.5;
+    p->am = p->af = 0.0;
+    if (p->d.gen_alpha) {
+        double r = p->d.rho_inf;
+        p->am = (2.0 * r - 1.0) / (r + 1.0);
+        p->af = r / (r + 1.0);
+        gamma = 0.5 - p->am + p->af;
+        beta = 0.25 * (1.0 - p->am + p->af) * (1.0 - p->am + p->af);
+    }
     p->dt = dt;
     p->a0 = 1.0 / (beta * dt * dt);
     p->a1 = gamma / (beta * dt);
@@ -402,7 +423,8 @@ static mf_status newmark_factor(plate *p, double dt, mf_err *e)
     p->a6 = dt * (1.0 - gamma);
     p->a7 = gamma * dt;
     double r1 = p->d.rayleigh_a1, r2 = p->d.rayleigh_a2;
-    double alpha[2] = {1.0 + p->a1 * r2, 0.0}, betam[2] = {p->a0 + p->a1 * r1, 0.0};
+    double alpha[2] = {(1.0 - p->af) * (1.0 + p->a1 * r2), 0.0},
+           betam[2] = {(1.0 - p->am) * p->a0 + (1.0 - p->af) * p->a1 * r1, 0.0};
     cholmod_sparse *Keff = cholmod_add(p->K, p->M, alpha, betam, 1, 1, &p->c);
     if (!Keff)
         return chol_fail(p, "forming Keff", e);
@@ -461,6 +483,7 @@ void plate_free(plate **pp)
     mf_free(&p->y);
     mf_free(&p->v);
     mf_free(&p->a);
+    mf_free(&p->Fp);
     mf_free(pp);
 }
 
@@ -497,12 +520,25 @@ mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err 
     double *b = p->b->x, *u1 = p->u1->x, *u2 = p->u2->x;
     plate_load(p, fnode, pnode, p->F);
     gather(p, p->F, b);
-    /* Feff = F + M (a0 y + a2 y' + a3 y'') + C c,  c = a1 y + a4 y' + a5 y'',  C = r1 M + r2 K */
-    for (int i = 0; i < n; i++) {
-        double c = p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i];
-        u1[i] = p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i] + r1 * c;
-        u2[i] = r2 * c;
-    }
+    /* Newmark: Feff = F + M (a0 y + a2 y' + a3 y'') + C c,  c = a1 y + a4 y' + a5 y'',
+     * C = r1 M + r2 K.  Generalized-alpha: Feff = (1-af) F + af F(n) + M u1 + K u2 with
+     * c = (1-af) (a1 y + a4 y' + a5 y'') - af y', u1 = (1-am) (a0 y + a2 y' + a3 y'') - am y'' + r1 c,
+     * u2 = r2 c - af y. */
+    if (p->Fp)
+        for (int i = 0; i < n; i++) {
+            double f = b[i];
+            b[i] = (1.0 - p->af) * f + p->af * p->Fp[i];
+            p->Fp[i] = f;
+            double c = (1.0 - p->af) * (p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i]) - p->af * p->v[i];
+            u1[i] = (1.0 - p->am) * (p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i]) - p->am * p->a[i] + r1 * c;
+            u2[i] = r2 * c - p->af * p->y[i];
+        }
+    else
+        for (int i = 0; i < n; i++) {
+            double c = p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i];
+            u1[i] = p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i] + r1 * c;
+            u2[i] = r2 * c;
+        }
     MF_CHECK(e, mult_add(p, p->M, p->u1, p->b, e));
     MF_CHECK(e, mult_add(p, p->K, p->u2, p->b, e));
     MF_CHECK(e, solve(p, p->Leff, e));
@@ -525,6 +561,8 @@ mf_status plate_static(plate *p, const double *fnode, const double *pnode, mf_er
     MF_CHECK(e, factor_K(p, e));
     plate_load(p, fnode, pnode, p->F);
     gather(p, p->F, p->b->x);
+    if (p->Fp) /* the load the structure is in equilibrium with */
+        memcpy(p->Fp, p->b->x, (size_t)p->nfree * sizeof *p->Fp);
     MF_CHECK(e, solve(p, p->LK, e));
     memcpy(p->y, p->X->x, (size_t)p->nfree * sizeof *p->y);
     memset(p->v, 0, (size_t)p->nfree * sizeof *p->v);
@@ -670,33 +708,32 @@ mf_status plate_first_frequency(const plate_desc *d, double *omega, mf_err *e)
     return MF_OK;
 }
 
-size_t plate_state_len(const plate *p) { return 3 * (size_t)p->ndof; }
+size_t plate_state_len(const plate *p) { return (p->Fp ? 4 : 3) * (size_t)p->ndof; }
 
-void plate_get_state(const plate *p, double *y, double *v, double *a)
+void plate_get_state(const plate *p, double *buf)
 {
-    for (int i = 0; i < p->ndof; i++) {
-        y[i] = dof_value(p, p->y, i);
-        v[i] = dof_value(p, p->v, i);
-        a[i] = dof_value(p, p->a, i);
-    }
+    const double *src[4] = {p->y, p->v, p->a, p->Fp};
+    for (int k = 0; k < (p->Fp ? 4 : 3); k++)
+        for (int i = 0; i < p->ndof; i++)
+            buf[(size_t)k * p->ndof + i] = dof_value(p, src[k], i);
 }
 
-mf_status plate_set_state(plate *p, const double *y, const double *v, const double *a,
-                          mf_err *e)
+mf_status plate_set_state(plate *p, const double *buf, mf_err *e)
 {
-    const double *in[3] = {y, v, a};
-    static const char *name[3] = {"displacement", "velocity", "acceleration"};
-    for (int k = 0; k < 3; k++)
+    static const char *name[4] = {"displacement", "velocity", "acceleration", "last load"};
+    int nk = p->Fp ? 4 : 3;
+    for (int k = 0; k < nk; k++)
         for (int i = 0; i < p->ndof; i++) {
-            if (!isfinite(in[k][i]))
+            double x = buf[(size_t)k * p->ndof + i];
+            if (!isfinite(x))
                 return MF_ERR(e, MF_EINPUT, "plate state: %s of dof %d (node %d) is not finite",
                               name[k], i, i / p->ndpn);
-            if (p->fmap[i] < 0 && in[k][i] != 0.0)
+            if (p->fmap[i] < 0 && x != 0.0)
                 return MF_ERR(e, MF_EINPUT, "plate state: %s of constrained dof %d (node %d) "
-                              "is %g, not 0", name[k], i, i / p->ndpn, in[k][i]);
+                              "is %g, not 0", name[k], i, i / p->ndpn, x);
         }
-    gather(p, y, p->y);
-    gather(p, v, p->v);
-    gather(p, a, p->a);
+    double *dst[4] = {p->y, p->v, p->a, p->Fp};
+    for (int k = 0; k < nk; k++)
+        gather(p, buf + (size_t)k * p->ndof, dst[k]);
     return MF_OK;
 }

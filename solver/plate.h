@@ -7,8 +7,10 @@
  * Model (docs/method.md section 2): M y'' + C y' + K y = F(t), C = a1 M + a2 K (Rayleigh),
  * small deflection w along the wall's initial normal.  3-D walls are Kirchhoff plates of
  * 16-dof Bogner-Fox-Schmit rectangles, 2-D walls Euler-Bernoulli beams (a unit-width strip
- * of a plate, D = E t^3 / (12 (1 - nu^2))).  Newmark average acceleration (beta = 1/4,
- * gamma = 1/2); the effective stiffness is factored once with CHOLMOD.  See PLATE.md.
+ * of a plate, D = E t^3 / (12 (1 - nu^2))).  In time Newmark's average acceleration (beta =
+ * 1/4, gamma = 1/2, the paper's) or, with plate_desc.rho_inf below 1, the generalized-alpha
+ * method of Chung & Hulbert (1993), which damps the modes far above 1/dt; the effective
+ * stiffness is factored once with CHOLMOD.  See PLATE.md.
  *
  * Nodes: node (i, j), 0 <= i <= nu along u, 0 <= j <= nv along v, has index j (nu + 1) + i
  * and local coordinates (i lu / nu, j lv / nv); beams: node i along u.
@@ -37,6 +39,8 @@ typedef struct plate_desc {
     double rayleigh_a1; /* C = a1 M + a2 K:  a1 in 1/s */
     double rayleigh_a2; /* a2 in s */
     plate_edge edge[4]; /* edges u=0, u=lu, v=0, v=lv; beams use edge[0] (u=0) and edge[1] (u=lu) */
+    int gen_alpha;      /* 0: Newmark average acceleration (no numerical damping); 1: generalized-alpha */
+    double rho_inf;     /* generalized-alpha: spectral radius at infinite frequency, 0 .. 1 */
 } plate_desc;
 
 typedef struct plate plate;
@@ -97,13 +101,13 @@ void plate_energy(const plate *p, double *ekin, double *estrain);
 mf_status plate_first_mode(const plate_desc *d, double *omega, double *phi, mf_err *e);
 mf_status plate_first_frequency(const plate_desc *d, double *omega, mf_err *e);
 
-/* Checkpoint state: y, v, a (generalized displacement, velocity, acceleration), ndof
- * doubles each; plate_state_len = 3 ndof, the doubles a checkpoint holds.  set_state
- * rejects non-finite values and nonzero values at constrained dofs.  Stepping after
- * set_state gives bitwise the same result as an uninterrupted run. */
+/* Checkpoint state, plate_state_len doubles: y, v, a (generalized displacement, velocity,
+ * acceleration), ndof each, and with generalized-alpha the load of the last step F (ndof:
+ * the next step's load is weighted with it).  set_state rejects non-finite values and
+ * nonzero values at constrained dofs.  Stepping after set_state gives bitwise the same
+ * result as an uninterrupted run. */
 size_t plate_state_len(const plate *p);
-void plate_get_state(const plate *p, double *y, double *v, double *a);
-mf_status plate_set_state(plate *p, const double *y, const double *v, const double *a,
-                          mf_err *e);
+void plate_get_state(const plate *p, double *buf);
+mf_status plate_set_state(plate *p, const double *buf, mf_err *e);
 
 #endif

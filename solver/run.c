@@ -484,11 +484,12 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
 /* ---- structure-only scenes ------------------------------------------------------------ */
 
 /* The plate_desc of a structure of the model. */
-static plate_desc plate_desc_of(const mf_model *m, const model_structure *p)
+static plate_desc plate_desc_of(const mf_model *m, const mf_case *c, const model_structure *p)
 {
     plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
                     .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
-                    .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2};
+                    .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2,
+                    .gen_alpha = c->structure_rho_inf < 1.0, .rho_inf = c->structure_rho_inf};
     for (int k = 0; k < 4; k++)
         d.edge[k] = k < p->nedges ? (plate_edge)p->edge[k] : PLATE_CLAMPED;
     return d;
@@ -517,7 +518,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     mf_status st = pl && w && pn && xn && wd && mo && rs_st && val && nrm0 ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
     for (int k = 0; !st && k < ns; k++) {
         const model_structure *p = &m->st[k];
-        plate_desc d = plate_desc_of(m, p);
+        plate_desc d = plate_desc_of(m, c, p);
         st = plate_new(&d, c->dt, &pl[k], e);
         w[k] = calloc((size_t)p->nnodes, sizeof *w[k]);
         pn[k] = calloc((size_t)p->nnodes, sizeof *pn[k]);
@@ -578,9 +579,8 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
                         pr.nprobe);
         const double *b = d->sstate;
         for (int k = 0; !st && k < ns; k++) {
-            size_t nd = plate_state_len(pl[k]) / 3;
-            st = plate_set_state(pl[k], b, b + nd, b + 2 * nd, e);
-            b += 3 * nd;
+            st = plate_set_state(pl[k], b, e);
+            b += plate_state_len(pl[k]);
         }
         runio_probes_truncate(&pr, 0);
         for (int k = 0; !st && k < d->nsamples; k++)
@@ -624,9 +624,8 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         if (ckpt_due(c, step, sig, last_ckpt_step, last_ckpt_wall)) {
             double *b = sbuf;
             for (int k = 0; k < ns; k++) {
-                size_t nd = plate_state_len(pl[k]) / 3;
-                plate_get_state(pl[k], b, b + nd, b + 2 * nd);
-                b += 3 * nd;
+                plate_get_state(pl[k], b);
+                b += plate_state_len(pl[k]);
             }
             st = checkpoint(o, c, x, &s0, &pr, NULL, sbuf, (int)nstate, &rs, &last, t, step, snap, next_out, next_snap, e);
             if (st)

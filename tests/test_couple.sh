@@ -122,6 +122,41 @@ $S "$TMP/fs.h5" -o "$TMP/ahalf" -q -t 1 $A --set time.end=0.02 2>/dev/null &&
     same "adaptive coupled: stopped and resumed = uninterrupted" "$TMP/aref" "$TMP/ahalf" ||
     ko "adaptive coupled: stopped and resumed" "$(cat "$TMP/ahalf.err")"
 
+# the same with generalized-alpha plates (time.structure_rho_inf < 1): the last load is part of
+# the plates' checkpoint state
+G="$A --set time.structure_rho_inf=0.8"
+$S "$TMP/fs.h5" -o "$TMP/gref" -q -t 1 $G 2>"$TMP/gref.err" || ko "generalized-alpha coupled run" "$(cat "$TMP/gref.err")"
+$S "$TMP/fs.h5" -o "$TMP/ghalf" -q -t 1 $G --set time.end=0.02 2>/dev/null &&
+    $S --resume "$TMP/ghalf" -q -t 1 --set time.end=0.04 2>"$TMP/ghalf.err" &&
+    same "generalized-alpha coupled: stopped and resumed = uninterrupted" "$TMP/gref" "$TMP/ghalf" ||
+    ko "generalized-alpha coupled: stopped and resumed" "$(cat "$TMP/ghalf.err")"
+
+# the walls' chatter at the large step (docs/results.md, "Numerical damping of the walls'
+# chatter"): the 3-D tank at E = 80 MPa, l0 = 0.02 m, the large-step scheme at its coupled cap of
+# 1e-3 s, 0.1-0.4 s of the ramp.  The paper's dt = 1e-4 s run moves no node faster than
+# 0.07 m/s there; with numerical damping (rho_inf = 0.5, the scheme's) the fastest node must stay
+# below 0.15 m/s; with Newmark's undamped plates at the same step it exceeds 0.3 m/s (the check
+# tells them apart).
+$BIN/mpsfem-pre cases/tank3d_e80.spec -o "$TMP/ch.h5" -q --set fluid.spacing=0.02 $(sh scripts/large_step.sh pre 3)
+CH="--set time.end=0.4 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=0 $(sh scripts/large_step.sh run 0.02 coupled)"
+$S "$TMP/ch.h5" -o "$TMP/chg" -q -t 1 $CH 2>"$TMP/chg.err" || ko "chatter: the damped run" "$(cat "$TMP/chg.err")"
+$S "$TMP/ch.h5" -o "$TMP/chn" -q -t 1 $CH --set time.structure_rho_inf=1 2>"$TMP/chn.err" || ko "chatter: the Newmark run" "$(cat "$TMP/chn.err")"
+chv() { /usr/bin/python3 - "$1" <<'PY'
+import sys, glob, h5py, numpy as np
+v = 0.0
+for f in sorted(glob.glob(sys.argv[1] + "/snap/snap_*.h5")):
+    h = h5py.File(f, "r")
+    if h.attrs["time"][0] >= 0.1 - 1e-9:
+        v = max([v] + [float(np.abs(h["structures/%s/velocity" % w][:]).max()) for w in ("left", "right")])
+print("%.4f" % v)
+PY
+}
+vg=$(chv "$TMP/chg") vn=$(chv "$TMP/chn")
+echo "# chatter, E = 80 MPa, l0 = 0.02 m, dt 1e-3 s, 0.1-0.4 s: fastest node $vg m/s damped (rho_inf 0.5), $vn m/s Newmark"
+awk -v g="$vg" -v n="$vn" 'BEGIN { exit !(g + 0 < 0.15 && n + 0 > 0.3) }' &&
+    ok "chatter: with rho_inf = 0.5 no wall node faster than 0.15 m/s at the large step (Newmark: above 0.3 m/s)" ||
+    ko "chatter: with rho_inf = 0.5 no wall node faster than 0.15 m/s at the large step (Newmark: above 0.3 m/s)" "damped $vg, Newmark $vn m/s"
+
 # the snapshots carry the fluid's load on every node (the coupling's kernel means), also in the
 # ParaView mesh: at the end of the run from rest, the nodes below the water read about rho g (h - y)
 /usr/bin/python3 - "$TMP/ref/snap" <<'PY' && ok "snapshots: the nodal fluid load, near rho g (h - y) below the water" ||

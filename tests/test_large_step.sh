@@ -34,6 +34,9 @@ got="$(dtm 0.02) $(dtm 0.01) $(dtm 0.007) $(dtm 0.004) $(dtm 0.02 coupled) $(dtm
 [ "$got" = "0.004 0.002 0.0015 0.00084 0.001 0.00084" ] &&
     ok "large_step.sh run: dt_max 4e-3 / 2e-3 / 1.5e-3 / 8.4e-4 s at l0 = 0.02 / 0.01 / 0.007 / 0.004 m, 1e-3 s at most with elastic walls" ||
     ko "large_step.sh run: dt_max at l0 = 0.02 / 0.01 / 0.007 / 0.004 m and coupled" "got $got"
+sh scripts/large_step.sh run 0.01 coupled | grep -q "structure_rho_inf=0.5" && ! sh scripts/large_step.sh run 0.01 | grep -q rho_inf &&
+    ok "large_step.sh run: generalized-alpha plates (rho_inf 0.5) with elastic walls only" ||
+    ko "large_step.sh run: generalized-alpha plates (rho_inf 0.5) with elastic walls only" "$(sh scripts/large_step.sh run 0.01 coupled)"
 
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hp.h5" -q
 $BIN/mpsfem-pre cases/hydrostatic2d.spec -o "$TMP/hl.h5" -q $LS

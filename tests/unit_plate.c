@@ -25,7 +25,7 @@ static const double Q = 1000.0; /* test pressure, Pa */
 static plate_desc material(int dim, int nu, int nv, double lu, double lv, plate_edge e0,
                            plate_edge e1, plate_edge e2, plate_edge e3)
 {
-    plate_desc d = {dim, nu, nv, lu, lv, 0.004, 40e6, 0.3, 1800.0, 0.0, 0.0, {e0, e1, e2, e3}};
+    plate_desc d = {dim, nu, nv, lu, lv, 0.004, 40e6, 0.3, 1800.0, 0.0, 0.0, {e0, e1, e2, e3}, 0, 1.0};
     return d;
 }
 
@@ -62,6 +62,21 @@ static int failed(mf_status st, const char *what, const mf_err *e)
     if (st != MF_OK)
         TL_CHECK(0, what, "status %d: %s", st, e->msg);
     return st != MF_OK;
+}
+
+/* plate_set_state from separate y, v, a (ndof each); a generalized-alpha plate's last load is 0 */
+static mf_status set_state3(plate *p, const double *y, const double *v, const double *a, mf_err *e)
+{
+    size_t nd = (size_t)plate_ndof(p), len = plate_state_len(p);
+    double *buf = calloc(len, sizeof *buf);
+    if (!buf)
+        return MF_ERR(e, MF_ENOMEM, "out of memory");
+    memcpy(buf, y, nd * sizeof *buf);
+    memcpy(buf + nd, v, nd * sizeof *buf);
+    memcpy(buf + 2 * nd, a, nd * sizeof *buf);
+    mf_status st = plate_set_state(p, buf, e);
+    free(buf);
+    return st;
 }
 
 static plate *new_plate(const plate_desc *d, double dt)
@@ -460,7 +475,7 @@ static int run_mode(const plate_desc *d, double omega, const double *phi, int np
     double *w = malloc((size_t)nn * sizeof *w);
     for (int i = 0; i < nd; i++)
         a[i] = -omega * omega * phi[i];
-    int bad = failed(plate_set_state(p, phi, v, a, &e), "plate_set_state", &e);
+    int bad = failed(set_state3(p, phi, v, a, &e), "plate_set_state", &e);
     track_start(tr, phi[4 * c]);
     for (int s = 1; !bad && s <= nper * 50; s++) {
         bad = failed(plate_step(p, NULL, NULL, &e), "plate_step", &e);
@@ -618,11 +633,13 @@ static int run_steps(plate *p, int from, int to, double *pn)
     return 0;
 }
 
-static void test_restart(void)
+static void test_restart(int gen_alpha)
 {
     plate_desc d = clamped(50, 12, 0.5, 0.12);
     d.rayleigh_a1 = 0.0128;
     d.rayleigh_a2 = 5.01e-7;
+    d.gen_alpha = gen_alpha, d.rho_inf = 0.8;
+    const char *tag = gen_alpha ? "generalized-alpha restart" : "Newmark restart";
     plate *p = new_plate(&d, 1e-4), *r = new_plate(&d, 1e-4);
     if (!p || !r) {
         plate_free(&p);
@@ -633,7 +650,8 @@ static void test_restart(void)
     mf_err_clear(&e);
     int nn = plate_nnodes(p), nd = plate_ndof(p);
     size_t len = plate_state_len(p);
-    TL_CHECK(len == 3 * (size_t)nd, "state length 3 ndof", "%zu", len);
+    TL_CHECK(len == (gen_alpha ? 4 : 3) * (size_t)nd, gen_alpha ? "generalized-alpha: state length 4 ndof (the last load)"
+                                                                  : "Newmark: state length 3 ndof", "%zu", len);
     double *pn = malloc((size_t)nn * sizeof *pn), *st = malloc(len * sizeof *st);
     double *w1 = malloc((size_t)nn * sizeof *w1), *w2 = malloc((size_t)nn * sizeof *w2);
     int bad = run_steps(p, 0, 200, pn);
@@ -642,20 +660,17 @@ static void test_restart(void)
     p = new_plate(&d, 1e-4);
     bad = bad || !p || run_steps(p, 0, 100, pn);
     if (!bad) {
-        plate_get_state(p, st, st + nd, st + 2 * nd);
-        bad = failed(plate_set_state(r, st, st + nd, st + 2 * nd, &e), "plate_set_state", &e)
-              || run_steps(r, 100, 200, pn);
+        plate_get_state(p, st);
+        bad = failed(plate_set_state(r, st, &e), "plate_set_state", &e) || run_steps(r, 100, 200, pn);
     }
     plate_deflection(r, w2);
     double dmax = 0;
     for (int n = 0; n < nn; n++)
         dmax = fmax(dmax, fabs(w1[n] - w2[n]));
-    TL_CHECK(!bad && memcmp(w1, w2, (size_t)nn * sizeof *w1) == 0,
-             "restart: deflection bitwise identical to the uninterrupted run",
-             "max |dw| = %.3g m", dmax);
+    TL_CHECK(!bad && memcmp(w1, w2, (size_t)nn * sizeof *w1) == 0, tag, "%s: max |dw| = %.3g m", tag, dmax);
 
     st[0] = 1e-3; /* node 0 is a clamped corner */
-    mf_status s = plate_set_state(r, st, st + nd, st + 2 * nd, &e);
+    mf_status s = plate_set_state(r, st, &e);
     TL_CHECK(s == MF_EINPUT && strstr(e.msg, "constrained dof 0"),
              "set_state rejects a nonzero constrained dof", "status %d: %s", s, e.msg);
     free(pn);
@@ -686,10 +701,10 @@ static void test_set_dt(void)
     double *pn = malloc((size_t)nn * sizeof *pn), *st = malloc(3 * (size_t)nd * sizeof *st);
     double *w1 = malloc((size_t)nn * sizeof *w1), *w2 = malloc((size_t)nn * sizeof *w2);
     int bad = run_steps(p, 0, 100, pn);
-    plate_get_state(p, st, st + nd, st + 2 * nd);
+    plate_get_state(p, st);
     bad = bad || failed(plate_set_dt(p, 2.5e-4, &e), "plate_set_dt", &e) ||
           failed(plate_set_dt(p, 2.5e-4, &e), "plate_set_dt", &e) || run_steps(p, 100, 140, pn);
-    bad = bad || failed(plate_set_state(r, st, st + nd, st + 2 * nd, &e), "plate_set_state", &e) ||
+    bad = bad || failed(plate_set_state(r, st, &e), "plate_set_state", &e) ||
           run_steps(r, 100, 140, pn);
     plate_deflection(p, w1);
     plate_deflection(r, w2);
@@ -705,6 +720,72 @@ static void test_set_dt(void)
     free(w2);
     plate_free(&p);
     plate_free(&r);
+}
+
+/* ---- generalized-alpha (time.structure_rho_inf < 1) ---- */
+
+/* rho_inf = 0.8 against Newmark on the wall:
+ * (a) from its first mode at dt = T1/50 (omega dt = 0.126) over 20 periods, the mode keeps its
+ *     amplitude (within 1e-3) and its period: both methods are second order, their period
+ *     error about (omega dt)^2 / 12 = 1.3e-3 (below 2e-3), and the algorithmic damping of
+ *     generalized-alpha at small omega dt is of higher order (Newmark: none);
+ * (b) from the static deflection under Q at dt = 100 T1, where every mode is far above 1/dt:
+ *     the amplitude falls by rho_inf per step (the amplification matrix tends to a triple
+ *     eigenvalue -rho_inf, so the decay is rho_inf^n times a polynomial in n: over steps 40 to
+ *     80 the rate per step lies within 5 % above rho_inf); Newmark's stays at 1. */
+static void test_gen_alpha(void)
+{
+    plate_desc d = clamped(50, 12, 0.5, 0.12);
+    mf_err e;
+    mf_err_clear(&e);
+    double omega = 0;
+    int c = centre_node(&d);
+    double *phi = malloc(51 * 13 * 4 * sizeof *phi);
+    if (failed(plate_first_mode(&d, &omega, phi, &e), "plate_first_mode", &e)) {
+        free(phi);
+        return;
+    }
+    double T = 2 * PI / omega;
+    for (int ga = 0; ga <= 1; ga++) {
+        d.gen_alpha = ga, d.rho_inf = 0.8;
+        const char *tag = ga ? "generalized-alpha 0.8" : "Newmark";
+        tracker tr;
+        if (run_mode(&d, omega, phi, 20, &tr) == 0) {
+            double drift = tr.last_peak / phi[4 * c] - 1, per = tracked_period(&tr) / T - 1;
+            printf("# %s, mode start, dt = T/50, 20 periods: peak drift %.3g, period error %.3g\n", tag, drift, per);
+            TL_CHECK(fabs(drift) < 1e-3 && fabs(per) < 2e-3,
+                     ga ? "generalized-alpha 0.8: the first mode at T/50 keeps its amplitude (< 0.1% in 20 T) and period"
+                        : "Newmark: the first mode at T/50 keeps its amplitude (< 0.1% in 20 T) and period",
+                     "drift %.3g, period error %.3g", drift, per);
+        }
+        plate *p = new_plate(&d, 100 * T);
+        if (!p)
+            break;
+        double *q = filled(plate_nnodes(p), Q), ek = 0, es = 0, a40 = 0, a80 = 0;
+        int bad = failed(plate_static(p, NULL, q, &e), "plate_static", &e);
+        for (int s = 1; !bad && s <= 80; s++) {
+            bad = failed(plate_step(p, NULL, NULL, &e), "plate_step", &e);
+            plate_energy(p, &ek, &es);
+            if (s == 40)
+                a40 = sqrt(ek + es);
+            a80 = sqrt(ek + es);
+        }
+        double rate = pow(a80 / a40, 1.0 / 40), want = ga ? 0.8 : 1.0;
+        printf("# %s, dt = 100 T1: amplitude per step over steps 40-80 %.5f (rho_inf %.2f)\n", tag, rate, want);
+        if (ga)
+            TL_CHECK(!bad && rate >= want && rate < 1.05 * want,
+                     "generalized-alpha 0.8: modes far above 1/dt decay by rho_inf per step (within 5 %)", "rate %.5f", rate);
+        else
+            TL_CHECK(!bad && fabs(rate - 1) < 1e-9, "Newmark: modes far above 1/dt keep their amplitude", "rate %.9f", rate);
+        free(q);
+        plate_free(&p);
+    }
+    free(phi);
+    d.gen_alpha = 1, d.rho_inf = 1.5;
+    plate *p = (plate *)&e;
+    mf_status st = plate_new(&d, 1e-4, &p, &e);
+    TL_CHECK(st == MF_EINPUT && p == NULL && strstr(e.msg, "rho_inf = 1.5"), "generalized-alpha: rho_inf > 1 rejected",
+             "status %d: %s", st, e.msg);
 }
 
 /* ---- bad input (check 8) ---- */
@@ -775,8 +856,10 @@ int main(void)
     test_beams();
     test_vibration();
     test_long_run();
-    test_restart();
+    test_restart(0);
+    test_restart(1);
     test_set_dt();
+    test_gen_alpha();
     test_bad_input();
     return tl_finish();
 }
