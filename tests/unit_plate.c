@@ -489,18 +489,32 @@ static int run_mode(const plate_desc *d, double omega, const double *phi, int np
     return bad;
 }
 
-static void test_vibration(void)
+/* The paper's wall (50 x 12 clamped) and its first mode: omega and the shape (caller frees),
+ * NULL when the mode cannot be found (reported as a failure). */
+static double *wall_mode(plate_desc *d, double *omega)
 {
-    plate_desc d = clamped(50, 12, 0.5, 0.12);
+    *d = clamped(50, 12, 0.5, 0.12);
     mf_err e;
     mf_err_clear(&e);
-    double omega = 0;
-    int c = centre_node(&d);
+    *omega = 0;
     double *phi = malloc(51 * 13 * 4 * sizeof *phi);
-    if (failed(plate_first_mode(&d, &omega, phi, &e), "plate_first_mode", &e)) {
+    if (!phi || failed(plate_first_mode(d, omega, phi, &e), "plate_first_mode", &e)) {
         free(phi);
-        return;
+        return NULL;
     }
+    return phi;
+}
+
+static void test_vibration(void)
+{
+    plate_desc d;
+    double omega;
+    double *phi = wall_mode(&d, &omega);
+    if (!phi)
+        return;
+    mf_err e;
+    mf_err_clear(&e);
+    int c = centre_node(&d);
     double T = 2 * PI / omega, dt = T / 50;
     printf("# wall 50x12: omega_1 = %.6f rad/s (f = %.4f Hz, T = %.6f s)\n", omega,
            omega / (2 * PI), T);
@@ -735,16 +749,14 @@ static void test_set_dt(void)
  *     80 the rate per step lies within 5 % above rho_inf); Newmark's stays at 1. */
 static void test_gen_alpha(void)
 {
-    plate_desc d = clamped(50, 12, 0.5, 0.12);
+    plate_desc d;
+    double omega;
+    double *phi = wall_mode(&d, &omega);
+    if (!phi)
+        return;
     mf_err e;
     mf_err_clear(&e);
-    double omega = 0;
     int c = centre_node(&d);
-    double *phi = malloc(51 * 13 * 4 * sizeof *phi);
-    if (failed(plate_first_mode(&d, &omega, phi, &e), "plate_first_mode", &e)) {
-        free(phi);
-        return;
-    }
     double T = 2 * PI / omega;
     for (int ga = 0; ga <= 1; ga++) {
         d.gen_alpha = ga, d.rho_inf = 0.8;
