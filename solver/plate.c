@@ -520,33 +520,29 @@ mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err 
     double *b = p->b->x, *u1 = p->u1->x, *u2 = p->u2->x;
     plate_load(p, fnode, pnode, p->F);
     gather(p, p->F, b);
-    /* Newmark: Feff = F + M (a0 y + a2 y' + a3 y'') + C c,  c = a1 y + a4 y' + a5 y'',
-     * C = r1 M + r2 K.  Generalized-alpha: Feff = (1-af) F + af F(n) + M u1 + K u2 with
-     * c = (1-af) (a1 y + a4 y' + a5 y'') - af y', u1 = (1-am) (a0 y + a2 y' + a3 y'') - am y'' + r1 c,
-     * u2 = r2 c - af y. */
+    /* Feff = (1-af) F + af F(n) + M u1 + K u2 (C = r1 M + r2 K) with
+     *   c = (1-af) (a1 y + a4 y' + a5 y'') - af y',
+     *   u1 = (1-am) (a0 y + a2 y' + a3 y'') - am y'' + r1 c,  u2 = r2 c - af y.
+     * Newmark (am = af = 0, no F(n) kept) is Feff = F + M (a0 y + a2 y' + a3 y'') + C c,
+     * bit for bit: the alpha terms vanish exactly. */
     if (p->Fp)
-        for (int i = 0; i < n; i++) {
-            double f = b[i];
-            b[i] = (1.0 - p->af) * f + p->af * p->Fp[i];
-            p->Fp[i] = f;
-            double c = (1.0 - p->af) * (p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i]) - p->af * p->v[i];
-            u1[i] = (1.0 - p->am) * (p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i]) - p->am * p->a[i] + r1 * c;
-            u2[i] = r2 * c - p->af * p->y[i];
-        }
-    else
-        for (int i = 0; i < n; i++) {
-            double c = p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i];
-            u1[i] = p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i] + r1 * c;
-            u2[i] = r2 * c;
-        }
+        for (int i = 0; i < n; i++)
+            b[i] = (1.0 - p->af) * b[i] + p->af * p->Fp[i];
+    for (int i = 0; i < n; i++) {
+        double c = (1.0 - p->af) * (p->a1 * p->y[i] + p->a4 * p->v[i] + p->a5 * p->a[i]) - p->af * p->v[i];
+        u1[i] = (1.0 - p->am) * (p->a0 * p->y[i] + p->a2 * p->v[i] + p->a3 * p->a[i]) - p->am * p->a[i] + r1 * c;
+        u2[i] = r2 * c - p->af * p->y[i];
+    }
     MF_CHECK(e, mult_add(p, p->M, p->u1, p->b, e));
     MF_CHECK(e, mult_add(p, p->K, p->u2, p->b, e));
     MF_CHECK(e, solve(p, p->Leff, e));
     const double *x = p->X->x;
     for (int i = 0; i < n; i++)
         if (!isfinite(x[i]))
-            return MF_ERR(e, MF_ENUM, "plate state not finite after a Newmark step (free dof %d "
+            return MF_ERR(e, MF_ENUM, "plate state not finite after a time step (free dof %d "
                           "of %d): non-finite load?", i, n);
+    if (p->Fp) /* the step succeeded: its load is F(n) of the next */
+        gather(p, p->F, p->Fp);
     for (int i = 0; i < n; i++) {
         double an = p->a0 * (x[i] - p->y[i]) - p->a2 * p->v[i] - p->a3 * p->a[i];
         p->v[i] += p->a6 * p->a[i] + p->a7 * an;
