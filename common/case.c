@@ -179,6 +179,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         p->load_source = (int)real(s, sec, "load_source");
         p->interp_radius = real(s, sec, "interp_radius");
         p->max_deflection = real(s, sec, "max_deflection");
+        p->membrane = (int)real(s, sec, "membrane");
         const spec_value *ev = spec_get(s, sec, "edges");
         p->nedges = ev ? ev->n : 0;
         for (int k = 0; k < p->nedges && k < 4; k++)
@@ -188,6 +189,11 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         if (!rigid && p->nedges != 2 * (dim - 1))
             spec_error(s, spec_keyline(s, sec, "edges"), "%s edges: a %d-D structure needs %d edge conditions, got %d",
                        w, dim, 2 * (dim - 1), p->nedges);
+        if (!rigid && p->membrane && dim != 2)
+            spec_error(s, spec_keyline(s, sec, "membrane"), "%s membrane: membrane tension is for 2-D beams, not 3-D plates", w);
+        else if (!rigid && p->membrane && p->nedges == 2 && (p->edge[0] == 1 || p->edge[1] == 1))
+            spec_error(s, spec_keyline(s, sec, "membrane"),
+                       "%s membrane: needs both beam ends held (edges clamped or pinned), got a free end", w);
         int flat = 0, inverted = 0;
         p->axis = -1;
         for (int a = 0; a < dim; a++)

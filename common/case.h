@@ -39,6 +39,7 @@ typedef struct case_structure {
     int load_source;      /* 0 wall particles' pressures, 1 extrapolated from the fluid */
     double interp_radius; /* l0 */
     double max_deflection; /* fraction of the shorter span (couple.h) */
+    int membrane;          /* 2-D beams held at both ends: axial tension of the stretching (plate.h) */
 } case_structure;
 
 typedef struct case_probe {

@@ -99,8 +99,13 @@ static const spec_keydef KEYS[] = {
   "wall: the wall particles' own PPE pressures (the paper; 4-6 % high, and unstable for light walls)"},
  {"structure", "max_deflection", SPEC_REAL, "-", 1e-4, 1, "0.1", NULL, SPEC_ELASTIC,
   "a deflection above this fraction of the structure's shorter span stops the coupled run (exit 1): the linear "
-  "small-deflection plate and beam have no membrane stiffening, so far beyond the wall's thickness their "
-  "answers are only the linear model's"},
+  "small-deflection plate and beam have no membrane stiffening (but for a 2-D beam with membrane = yes), so "
+  "far beyond the wall's thickness their answers are only the linear model's"},
+ {"structure", "membrane", SPEC_BOOL, "-", 0, 1, "no", NULL, SPEC_ELASTIC,
+  "2-D beams held at both ends (edges clamped or pinned): yes adds the axial tension of the beam's stretching, "
+  "N = E t / (1 - nu^2) / (2 L) int w'^2 (Woinowsky-Krieger 1950), which stiffens the beam once it deflects by "
+  "more than its thickness; such a beam steps by the energy-consistent midpoint rule (solver/PLATE.md). "
+  "no: the linear beam of the paper"},
  {"structure", "interp_radius", SPEC_REAL, "l0", 0.5, 10, "2.1", NULL, SPEC_ELASTIC,
   "radius of the kernel interpolations between particles and nodes (eqs. 21-22), in particle spacings"},
 

@@ -265,6 +265,19 @@ static double surface_cb(const void *ctx, int a, int side, const double X[3])
     return 0;
 }
 
+plate_desc couple_plate_desc(const mf_model *m, const mf_case *c, int k)
+{
+    const model_structure *p = &m->st[k];
+    plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
+                    .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
+                    .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2,
+                    .gen_alpha = c->structure_rho_inf < 1.0, .rho_inf = c->structure_rho_inf,
+                    .membrane = c->st[k].membrane};
+    for (int q = 0; q < 4; q++)
+        d.edge[q] = q < p->nedges ? (plate_edge)p->edge[q] : PLATE_CLAMPED;
+    return d;
+}
+
 mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **out, mf_err *e)
 {
     *out = NULL;
@@ -306,12 +319,7 @@ mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **ou
         q->area = m->dim == 3 ? p->element_size * p->element_size : p->element_size;
         int a = p->axis;
         q->face = q->baffle ? p->origin[a] : p->normal_sign < 0 ? cp->in_lo[a] : cp->in_hi[a];
-        plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
-                        .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
-                        .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2,
-                        .gen_alpha = c->structure_rho_inf < 1.0, .rho_inf = c->structure_rho_inf};
-        for (int q2 = 0; q2 < 4; q2++)
-            d.edge[q2] = q2 < p->nedges ? (plate_edge)p->edge[q2] : PLATE_CLAMPED;
+        plate_desc d = couple_plate_desc(m, c, k);
         st = plate_new(&d, dt, &q->pl, e);
         if (st)
             break;
@@ -668,6 +676,11 @@ void couple_snapshot(const couple *cp, int k, const double R[9], const double d[
 int couple_nfactor(const couple *cp, int k)
 {
     return plate_nfactor(cp->p[k].pl);
+}
+
+long couple_membrane_iterations(const couple *cp, int k)
+{
+    return plate_membrane_iterations(cp->p[k].pl);
 }
 
 const model_structure *couple_model_structure(const couple *cp, int k)

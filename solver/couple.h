@@ -53,6 +53,7 @@
 #include "model.h"
 #include "motion.h"
 #include "mps.h"
+#include "plate.h"
 
 #define COUPLE_GROWTH 1.5        /* energy ratio per step that counts as growth */
 #define COUPLE_GROWTH_STEPS 25   /* consecutive growing steps that stop the run */
@@ -66,6 +67,10 @@ typedef struct couple couple;
  * within the radius or a particle no node.  *out = NULL when m has no elastic structure. */
 mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **out, mf_err *e);
 void couple_free(couple **cp);
+
+/* The plate description of model structure k (an elastic one): its model data, the case's
+ * structure keys (membrane) and the time scheme (time.structure_rho_inf). */
+plate_desc couple_plate_desc(const mf_model *m, const mf_case *c, int k);
 
 int couple_nplate(const couple *cp);
 
@@ -92,6 +97,8 @@ mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_n
                       mf_err *e);
 /* Keff factorisations of plate k so far (1, plus one per change of an adaptive step). */
 int couple_nfactor(const couple *cp, int k);
+/* Membrane tension's Newton iterations of plate k so far (0 without membrane; plate.h). */
+long couple_membrane_iterations(const couple *cp, int k);
 
 /* Deflection (m, along the outward normal) of model structure sidx at tank-frame point X (bilinear /
  * linear in the element holding it), for displacement probes. */

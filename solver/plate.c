@@ -32,6 +32,8 @@
 
 #define EIG_TOL 1e-12  /* relative change of the Rayleigh quotient that ends the iteration */
 #define EIG_MAXIT 10000
+#define MEM_TOL 1e-10  /* membrane tension: relative residual that ends Newton (its noise floor: ~1e-11) */
+#define MEM_MAXIT 100
 
 struct plate {
     plate_desc d;
@@ -54,6 +56,15 @@ struct plate {
     cholmod_dense *b, *u1, *u2; /* [nfree] right-hand side and products */
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 solution and workspace */
     int nfactor;              /* factorizations of Keff */
+    /* membrane tension (beams held at both ends; NULL / 0 otherwise) */
+    double Ge[16];            /* element int N' N'^T */
+    cholmod_sparse *G;        /* geometric stiffness on the free dofs: int w'^2 = y'G y */
+    cholmod_sparse *Keff;     /* kept: each step factors Keff + (1-af) N G */
+    cholmod_factor *LN;       /* factor of that matrix (or of K + N G for statics) */
+    cholmod_dense *Z;         /* Newton's derivative solve */
+    double ea2l;              /* E t / (1 - nu^2) / (2 lu): N = ea2l y'G y */
+    double N;                 /* axial force of the current state, N/m */
+    long nl_iter;             /* Newton iterations (refactorizations) so far */
 };
 
 double plate_rigidity(const plate_desc *d)
@@ -138,6 +149,11 @@ static mf_status check_desc(const plate_desc *d, const double *dt, mf_err *e)
                 && d->edge[k] != PLATE_PINNED)
                 add_problem(buf, cap, &n, "edge %s = %d (need clamped 0, free 1 or pinned 2)",
                             edge_name(d, k), (int)d->edge[k]);
+    if (d->membrane && d->dim != 2)
+        add_problem(buf, cap, &n, "membrane tension is for beams (dim 2), not plates");
+    else if (d->membrane && (d->edge[0] == PLATE_FREE || d->edge[1] == PLATE_FREE))
+        add_problem(buf, cap, &n, "membrane tension needs both beam ends held (clamped or pinned), got %s %s",
+                    edge_kind(d->edge[0]), edge_kind(d->edge[1]));
     if (d->gen_alpha && !(d->rho_inf >= 0.0 && d->rho_inf <= 1.0))
         add_problem(buf, cap, &n, "rho_inf = %g (need 0 <= rho_inf <= 1)", d->rho_inf);
     if (dt && !positive(*dt))
@@ -301,6 +317,12 @@ static mf_status build_system(plate *p, mf_err *e)
         return chol_fail(p, "allocating work vectors", e);
     MF_CHECK(e, assemble(p, p->Ke, &p->K, e));
     MF_CHECK(e, assemble(p, p->Me, &p->M, e));
+    if (d->membrane) {
+        double m0[16], m2[16], m20[16], pl[8];
+        herm_integrals(hu, m0, p->Ge, m2, m20, pl);
+        p->ea2l = d->E * d->thickness / (1.0 - d->poisson * d->poisson) / (2.0 * d->lu);
+        MF_CHECK(e, assemble(p, p->Ge, &p->G, e));
+    }
     return MF_OK;
 }
 
@@ -316,6 +338,8 @@ static mf_status build(const plate_desc *d, const double *dt, plate **out, mf_er
     p->c.print = 0;
     p->c.supernodal = CHOLMOD_SIMPLICIAL; /* faster solves at these sizes (PLATE.md) */
     p->d = *d;
+    if (d->membrane && !d->gen_alpha) /* the midpoint form (am = af = 1/2): Newmark's end-point */
+        p->d.gen_alpha = 1, p->d.rho_inf = 1.0; /* form gains energy with a membrane (PLATE.md) */
     if (build_system(p, e) != MF_OK) {
         plate_free(&p);
         return mf_err_frame(e, __FILE__, __LINE__, __func__);
@@ -376,6 +400,18 @@ static mf_status mult_add(plate *p, cholmod_sparse *A, cholmod_dense *x, cholmod
     return MF_OK;
 }
 
+/* x'A x for a symmetric matrix stored as its upper triangle. */
+static double quad_form(const cholmod_sparse *A, const double *x)
+{
+    const int *Ap = A->p, *Ai = A->i;
+    const double *Ax = A->x;
+    double s = 0.0;
+    for (size_t j = 0; j < A->ncol; j++)
+        for (int k = Ap[j]; k < Ap[j + 1]; k++)
+            s += (Ai[k] == (int)j ? 1.0 : 2.0) * Ax[k] * x[Ai[k]] * x[j];
+    return s;
+}
+
 /* Free-dof entries of a full dof vector. */
 static void gather(const plate *p, const double *full, double *red)
 {
@@ -388,6 +424,124 @@ static void gather(const plate *p, const double *full, double *red)
 static double dof_value(const plate *p, const double *red, int i)
 {
     return p->fmap[i] >= 0 ? red[p->fmap[i]] : 0.0;
+}
+
+/* ---- membrane tension ---- */
+
+/* The axial force of a beam held at both ends that the deflection x stretches (Woinowsky-
+ * Krieger 1950; uniform along the beam): N = EA / (2 L) int w'^2 = ea2l x'G x. */
+static double tension(const plate *p, const double *x) { return p->ea2l * quad_form(p->G, x); }
+
+/* Factor A + s G into p->LN: analysed on the first call, numerically after (one pattern). */
+static mf_status membrane_factor(plate *p, cholmod_sparse *A, double s, const char *what, mf_err *e)
+{
+    double one[2] = {1.0, 0.0}, sg[2] = {s, 0.0};
+    cholmod_sparse *AN = cholmod_add(A, p->G, one, sg, 1, 1, &p->c);
+    if (!AN)
+        return chol_fail(p, "forming the membrane matrix", e);
+    mf_status st;
+    if (!p->LN) {
+        st = factor(p, AN, &p->LN, what, NULL, e);
+    } else {
+        int ok = cholmod_factorize(AN, p->LN, &p->c);
+        st = ok && p->c.status == CHOLMOD_OK ? MF_OK : chol_fail(p, what, e);
+    }
+    cholmod_free_sparse(&AN, &p->c);
+    return st;
+}
+
+/* One Newton iteration's bookkeeping for a scalar root of h, kept in a bracket [lo, hi]
+ * (h(lo) <= 0 <= h(hi), hi = inf until found): the Newton point when it lies inside, else
+ * the bisection, else (no upper bound yet) the fallback. */
+static double bracketed(double x, double h, double dh, double fallback, double *lo, double *hi)
+{
+    if (h < 0.0)
+        *lo = x;
+    else
+        *hi = x;
+    double next = x - h / dh;
+    if (isfinite(next) && next > *lo && next < *hi)
+        return next;
+    return isfinite(*hi) ? 0.5 * (*lo + *hi) : fallback;
+}
+
+/* Statics: (K + N G) x = p->b together with the tension N = ea2l x'G x that x makes; x ends
+ * in p->X.  h(N) = N - g(N), g(N) = ea2l x(N)'G x(N), is increasing: g' = -2 ea2l x'G
+ * (K + N G)^-1 G x <= 0, so the root is unique, bracketed by [0, g(0)]; Newton, h' = 1 - g'. */
+static mf_status membrane_static(plate *p, mf_err *e)
+{
+    int n = p->nfree;
+    double lo = 0.0, hi = INFINITY, N = 0.0, h = 0.0;
+    for (int it = 0; it < MEM_MAXIT; it++) {
+        MF_CHECK(e, membrane_factor(p, p->K, N, "K + N G (beam statics)", e));
+        MF_CHECK(e, solve(p, p->LN, e));
+        p->nl_iter++;
+        double g = tension(p, p->X->x);
+        h = N - g;
+        if (!isfinite(g))
+            break;
+        if (fabs(h) <= MEM_TOL * (N + g) || (isfinite(hi) && hi - lo <= 1e-15 * hi))
+            return MF_OK;
+        double *gx = p->u1->x; /* G x, then (K + N G)^-1 G x */
+        memset(gx, 0, (size_t)n * sizeof *gx);
+        MF_CHECK(e, mult_add(p, p->G, p->X, p->u1, e));
+        if (!cholmod_solve2(CHOLMOD_A, p->LN, p->u1, NULL, &p->Z, NULL, &p->Y, &p->E, &p->c))
+            return chol_fail(p, "membrane Newton solve", e);
+        double xgz = 0.0;
+        for (int i = 0; i < n; i++)
+            xgz += gx[i] * ((double *)p->Z->x)[i];
+        N = bracketed(N, h, 1.0 + 2.0 * p->ea2l * xgz, g, &lo, &hi);
+    }
+    return MF_ERR(e, MF_ENUM, "beam statics: the membrane tension did not converge in %d Newton iterations "
+                  "(N = %.6g N/m, residual %.3g)", MEM_MAXIT, N, h);
+}
+
+/* A time step: Keff y1 + f = p->b with the energy-consistent membrane force (Simo & Tarnow
+ * 1992) f = (N0 + N1)/2 G (y0 + y1)/2, so that f'(y1 - y0) is exactly the change of the
+ * stretching energy N^2 / (4 ea2l).  With c = (N0 + N1)/4 and z = y0 + y1 the system is
+ * (Keff + c G) z = p->b + Keff y0, and c solves h(c) = c - (N0 + g(c))/4 = 0, g(c) =
+ * ea2l y1'G y1.  h(N0/4) <= 0; Newton with h' = 1 + ea2l/2 (G y1)'(Keff + c G)^-1 G z, in a
+ * bracket that the fixed-point iterate (N0 + g)/4 extends until h > 0 is found.  y1 ends in
+ * p->X. */
+static mf_status membrane_step(plate *p, mf_err *e)
+{
+    int n = p->nfree;
+    double *y0 = p->y, *gz = p->u1->x, *gy0 = p->u2->x, N0 = p->N;
+    memcpy(gz, y0, (size_t)n * sizeof *gz);
+    MF_CHECK(e, mult_add(p, p->Keff, p->u1, p->b, e)); /* b + Keff y0 */
+    memset(gy0, 0, (size_t)n * sizeof *gy0);
+    MF_CHECK(e, mult_add(p, p->G, p->u1, p->u2, e)); /* G y0, kept in u2 */
+    double lo = 0.25 * N0, hi = INFINITY, c = 0.5 * N0, h = 0.0;
+    for (int it = 0; it < MEM_MAXIT; it++) {
+        MF_CHECK(e, membrane_factor(p, p->Keff, c, "Keff + N G (beam step)", e));
+        MF_CHECK(e, solve(p, p->LN, e));
+        p->nl_iter++;
+        double *z = p->X->x;
+        memset(gz, 0, (size_t)n * sizeof *gz);
+        MF_CHECK(e, mult_add(p, p->G, p->X, p->u1, e)); /* G z */
+        double g = 0.0;
+        for (int i = 0; i < n; i++)
+            g += (z[i] - y0[i]) * (gz[i] - gy0[i]);
+        g *= p->ea2l;
+        double fix = 0.25 * (N0 + g);
+        h = c - fix;
+        if (!isfinite(g))
+            break;
+        if (fabs(h) <= MEM_TOL * (c + fix) || (isfinite(hi) && hi - lo <= 1e-15 * hi)) {
+            for (int i = 0; i < n; i++)
+                z[i] -= y0[i];
+            return MF_OK;
+        }
+        if (!cholmod_solve2(CHOLMOD_A, p->LN, p->u1, NULL, &p->Z, NULL, &p->Y, &p->E, &p->c))
+            return chol_fail(p, "membrane Newton solve", e);
+        const double *sz = p->Z->x; /* (Keff + c G)^-1 G z = -dz/dc */
+        double d = 0.0;
+        for (int i = 0; i < n; i++)
+            d += (gz[i] - gy0[i]) * sz[i];
+        c = bracketed(c, h, 1.0 + 0.5 * p->ea2l * d, fix, &lo, &hi);
+    }
+    return MF_ERR(e, MF_ENUM, "beam step: the membrane tension did not converge in %d Newton iterations "
+                  "(N = %.6g N/m, residual %.3g)", MEM_MAXIT, 4.0 * c - N0, h);
 }
 
 /* ---- public interface ---- */
@@ -425,6 +579,7 @@ static mf_status newmark_factor(plate *p, double dt, mf_err *e)
     double r1 = p->d.rayleigh_a1, r2 = p->d.rayleigh_a2;
     double alpha[2] = {(1.0 - p->af) * (1.0 + p->a1 * r2), 0.0},
            betam[2] = {(1.0 - p->am) * p->a0 + (1.0 - p->af) * p->a1 * r1, 0.0};
+    cholmod_free_sparse(&p->Keff, &p->c);
     cholmod_sparse *Keff = cholmod_add(p->K, p->M, alpha, betam, 1, 1, &p->c);
     if (!Keff)
         return chol_fail(p, "forming Keff", e);
@@ -436,7 +591,10 @@ static mf_status newmark_factor(plate *p, double dt, mf_err *e)
         p->nfactor++;
         st = ok && p->c.status == CHOLMOD_OK ? MF_OK : chol_fail(p, "refactoring Keff", e);
     }
-    cholmod_free_sparse(&Keff, &p->c);
+    if (p->G)
+        p->Keff = Keff; /* the membrane's steps factor Keff + (1-af) N G */
+    else
+        cholmod_free_sparse(&Keff, &p->c);
     return st;
 }
 
@@ -472,9 +630,12 @@ void plate_free(plate **pp)
     plate *p = *pp;
     cholmod_free_sparse(&p->K, &p->c);
     cholmod_free_sparse(&p->M, &p->c);
+    cholmod_free_sparse(&p->G, &p->c);
+    cholmod_free_sparse(&p->Keff, &p->c);
     cholmod_free_factor(&p->Leff, &p->c);
     cholmod_free_factor(&p->LK, &p->c);
-    cholmod_dense **dv[] = {&p->b, &p->u1, &p->u2, &p->X, &p->Y, &p->E};
+    cholmod_free_factor(&p->LN, &p->c);
+    cholmod_dense **dv[] = {&p->b, &p->u1, &p->u2, &p->X, &p->Y, &p->E, &p->Z};
     for (size_t k = 0; k < sizeof dv / sizeof dv[0]; k++)
         cholmod_free_dense(dv[k], &p->c);
     cholmod_finish(&p->c);
@@ -490,6 +651,8 @@ void plate_free(plate **pp)
 int plate_nnodes(const plate *p) { return p->nnodes; }
 int plate_ndof(const plate *p) { return p->ndof; }
 int plate_nfactor(const plate *p) { return p->nfactor; }
+double plate_axial_force(const plate *p) { return p->N; }
+long plate_membrane_iterations(const plate *p) { return p->nl_iter; }
 
 void plate_load(const plate *p, const double *fnode, const double *pnode, double *F)
 {
@@ -524,7 +687,8 @@ mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err 
      *   c = (1-af) (a1 y + a4 y' + a5 y'') - af y',
      *   u1 = (1-am) (a0 y + a2 y' + a3 y'') - am y'' + r1 c,  u2 = r2 c - af y.
      * Newmark (am = af = 0, no F(n) kept) is Feff = F + M (a0 y + a2 y' + a3 y'') + C c,
-     * bit for bit: the alpha terms vanish exactly. */
+     * bit for bit: the alpha terms vanish exactly.  Membrane tension adds its energy-consistent
+     * force (membrane_step), independent of af. */
     if (p->Fp)
         for (int i = 0; i < n; i++)
             b[i] = (1.0 - p->af) * b[i] + p->af * p->Fp[i];
@@ -535,7 +699,10 @@ mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err 
     }
     MF_CHECK(e, mult_add(p, p->M, p->u1, p->b, e));
     MF_CHECK(e, mult_add(p, p->K, p->u2, p->b, e));
-    MF_CHECK(e, solve(p, p->Leff, e));
+    if (p->G)
+        MF_CHECK(e, membrane_step(p, e));
+    else
+        MF_CHECK(e, solve(p, p->Leff, e));
     const double *x = p->X->x;
     for (int i = 0; i < n; i++)
         if (!isfinite(x[i]))
@@ -549,6 +716,8 @@ mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err 
         p->a[i] = an;
         p->y[i] = x[i];
     }
+    if (p->G) /* a function of y alone, so that a restarted run steps bitwise alike */
+        p->N = tension(p, p->y);
     return MF_OK;
 }
 
@@ -559,8 +728,13 @@ mf_status plate_static(plate *p, const double *fnode, const double *pnode, mf_er
     gather(p, p->F, p->b->x);
     if (p->Fp) /* the load the structure is in equilibrium with */
         memcpy(p->Fp, p->b->x, (size_t)p->nfree * sizeof *p->Fp);
-    MF_CHECK(e, solve(p, p->LK, e));
+    if (p->G)
+        MF_CHECK(e, membrane_static(p, e));
+    else
+        MF_CHECK(e, solve(p, p->LK, e));
     memcpy(p->y, p->X->x, (size_t)p->nfree * sizeof *p->y);
+    if (p->G)
+        p->N = tension(p, p->y);
     memset(p->v, 0, (size_t)p->nfree * sizeof *p->v);
     memset(p->a, 0, (size_t)p->nfree * sizeof *p->a);
     return MF_OK;
@@ -616,22 +790,12 @@ void plate_moments(const plate *p, double *mu, double *mv, double *muv)
     }
 }
 
-/* x'A x for a symmetric matrix stored as its upper triangle. */
-static double quad_form(const cholmod_sparse *A, const double *x)
-{
-    const int *Ap = A->p, *Ai = A->i;
-    const double *Ax = A->x;
-    double s = 0.0;
-    for (size_t j = 0; j < A->ncol; j++)
-        for (int k = Ap[j]; k < Ap[j + 1]; k++)
-            s += (Ai[k] == (int)j ? 1.0 : 2.0) * Ax[k] * x[Ai[k]] * x[j];
-    return s;
-}
-
 void plate_energy(const plate *p, double *ekin, double *estrain)
 {
     *ekin = 0.5 * quad_form(p->M, p->v);
     *estrain = 0.5 * quad_form(p->K, p->y);
+    if (p->G) /* int N d(eps) = N^2 L / (2 EA) = N^2 / (4 ea2l) */
+        *estrain += p->N * p->N / (4.0 * p->ea2l);
 }
 
 /* Deterministic start vector with a component along every mode: 1 + a hash in [0, 0.5). */
@@ -731,5 +895,7 @@ mf_status plate_set_state(plate *p, const double *buf, mf_err *e)
     double *dst[4] = {p->y, p->v, p->a, p->Fp};
     for (int k = 0; k < nk; k++)
         gather(p, buf + (size_t)k * p->ndof, dst[k]);
+    if (p->G)
+        p->N = tension(p, p->y);
     return MF_OK;
 }

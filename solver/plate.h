@@ -5,7 +5,8 @@
  * coupling), advances it by plate_step and reads back deflection and velocity.
  *
  * Model (docs/method.md section 2): M y'' + C y' + K y = F(t), C = a1 M + a2 K (Rayleigh),
- * small deflection w along the wall's initial normal.  3-D walls are Kirchhoff plates of
+ * small deflection w along the wall's initial normal.  A beam whose ends are held may add the
+ * tension of its stretching (plate_desc.membrane): K y becomes K y + N(y) G y.  3-D walls are Kirchhoff plates of
  * 16-dof Bogner-Fox-Schmit rectangles, 2-D walls Euler-Bernoulli beams (a unit-width strip
  * of a plate, D = E t^3 / (12 (1 - nu^2))).  In time Newmark's average acceleration (beta =
  * 1/4, gamma = 1/2, the paper's) or, with plate_desc.rho_inf below 1, the generalized-alpha
@@ -41,6 +42,8 @@ typedef struct plate_desc {
     plate_edge edge[4]; /* edges u=0, u=lu, v=0, v=lv; beams use edge[0] (u=0) and edge[1] (u=lu) */
     int gen_alpha;      /* 0: Newmark average acceleration (no numerical damping); 1: generalized-alpha */
     double rho_inf;     /* generalized-alpha: spectral radius at infinite frequency, 0 .. 1 */
+    int membrane;       /* beams held at both ends (clamped or pinned): 1 adds the axial tension of the
+                         * beam's stretching, N = E t / (1 - nu^2) / (2 L) int w'^2 (PLATE.md); 0: linear */
 } plate_desc;
 
 typedef struct plate plate;
@@ -75,7 +78,7 @@ void plate_load(const plate *p, const double *fnode, const double *pnode, double
 /* Advance one Newmark step from t to t + dt under the load at t + dt (see plate_load). */
 mf_status plate_step(plate *p, const double *fnode, const double *pnode, mf_err *e);
 
-/* Solve K y = F (K factored on the first call and kept; this factor is not counted by
+/* Solve K y = F (with membrane: K y + N(y) G y = F; K factored on the first call and kept; this factor is not counted by
  * plate_nfactor) and make y the state, at rest.  MF_EINPUT if the edges leave a rigid-body
  * motion (no clamped edge and fewer than two pinned ones). */
 mf_status plate_static(plate *p, const double *fnode, const double *pnode, mf_err *e);
@@ -90,9 +93,15 @@ void plate_velocity(const plate *p, double *wdot);
  * mu = -D w''; any output may be NULL. */
 void plate_moments(const plate *p, double *mu, double *mv, double *muv);
 
-/* Kinetic energy v'M v / 2 and strain energy y'K y / 2 of the current state, J
- * (beams: J per metre of width). */
+/* Kinetic energy v'M v / 2 and strain energy y'K y / 2 (with membrane tension plus its
+ * stretching energy N^2 L / (2 EA)) of the current state, J (beams: J per metre of width). */
 void plate_energy(const plate *p, double *ekin, double *estrain);
+
+/* Membrane tension: the axial force N (N per metre of width) of the current state, a function
+ * of the deflection alone (0 without membrane), and the Newton iterations taken for it so far
+ * (each one a numeric refactorization of a beam's banded matrix). */
+double plate_axial_force(const plate *p);
+long plate_membrane_iterations(const plate *p);
 
 /* Lowest natural circular frequency omega (rad/s) of K - omega^2 M, by inverse iteration
  * with a Cholesky factor of K to a relative change below 1e-12; with phi != NULL also the

@@ -438,9 +438,13 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
     mf_status st2 = runio_write_probes(o->rundir, &pr, &e2);
     char extra[4096] = "";
     for (int k = 0; k < npl; k++) /* each structure's largest deflection and its energy now */
-        snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\nstructure_%s_factorizations = %d\n",
+        snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\nstructure_%s_factorizations_this_process = %d\n",
                  couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k), couple_name(cp, k),
                  couple_nfactor(cp, k));
+    for (int k = 0; k < npl; k++)
+        if (couple_membrane_iterations(cp, k) > 0)
+            snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_membrane_iterations_this_process = %ld\n",
+                     couple_name(cp, k), couple_membrane_iterations(cp, k));
     if (st && st != MF_EINTR) { /* why the run stopped, one line (newlines folded) */
         size_t n = strlen(extra);
         snprintf(extra + n, sizeof extra - n, "error = %s\n", e->msg);
@@ -483,18 +487,6 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
 
 /* ---- structure-only scenes ------------------------------------------------------------ */
 
-/* The plate_desc of a structure of the model. */
-static plate_desc plate_desc_of(const mf_model *m, const mf_case *c, const model_structure *p)
-{
-    plate_desc d = {.dim = m->dim, .nu = p->nu, .nv = m->dim == 3 ? p->nv : 1, .lu = p->lu,
-                    .lv = m->dim == 3 ? p->lv : 1, .thickness = p->thickness, .E = p->E, .poisson = p->poisson,
-                    .density = p->density, .rayleigh_a1 = p->a1, .rayleigh_a2 = p->a2,
-                    .gen_alpha = c->structure_rho_inf < 1.0, .rho_inf = c->structure_rho_inf};
-    for (int k = 0; k < 4; k++)
-        d.edge[k] = k < p->nedges ? (plate_edge)p->edge[k] : PLATE_CLAMPED;
-    return d;
-}
-
 /* Current node positions: rest position plus w along the outward normal. */
 static void node_positions(const model_structure *p, const double *w, double *x)
 {
@@ -518,7 +510,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
     mf_status st = pl && w && pn && xn && wd && mo && rs_st && val && nrm0 ? MF_OK : MF_ERR(e, MF_ENOMEM, "out of memory");
     for (int k = 0; !st && k < ns; k++) {
         const model_structure *p = &m->st[k];
-        plate_desc d = plate_desc_of(m, c, p);
+        plate_desc d = couple_plate_desc(m, c, k);
         st = plate_new(&d, c->dt, &pl[k], e);
         w[k] = calloc((size_t)p->nnodes, sizeof *w[k]);
         pn[k] = calloc((size_t)p->nnodes, sizeof *pn[k]);

@@ -17,7 +17,7 @@ differ() {
     for f in "$1"/snap/*.h5 "$1/probes.h5"; do
         h5diff -q "$f" "$2/${f#$1/}" >/dev/null 2>&1 || { echo "differs: ${f#$1/}"; return 0; }
     done
-    strip() { grep -Ev '^(wall_s|wall_s_this_process|particle_steps_per_s|fluid_particle_steps_per_s|peak_memory_mb|time_[a-z_]*_s) ' "$1/summary.txt"; }
+    strip() { grep -Ev '^(wall_s|wall_s_this_process|particle_steps_per_s|fluid_particle_steps_per_s|peak_memory_mb|time_[a-z_]*_s|[^ ]*_this_process) ' "$1/summary.txt"; }
     [ "$(strip "$1")" = "$(strip "$2")" ] || { echo "summary differs: $(strip "$1" | diff - "$2/summary.txt" | tr '\n' ' ')"; return 0; }
     return 1
 }

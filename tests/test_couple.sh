@@ -114,7 +114,7 @@ T=0.03 tankrun tank3d_e20 cases/tank3d_e20.spec --set fluid.spacing=0.02
 # and a stopped and resumed run still ends bitwise like the uninterrupted one
 A="--set time.adaptive=yes --set time.dt_max=5e-4 --set time.end=0.04 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=5"
 $S "$TMP/fs.h5" -o "$TMP/aref" -q -t 1 $A 2>"$TMP/aref.err" || ko "adaptive coupled run" "$(cat "$TMP/aref.err")"
-nf=$(awk -F' = ' '$1 == "structure_right_factorizations" { print $2 }' "$TMP/aref/summary.txt")
+nf=$(awk -F' = ' '$1 == "structure_right_factorizations_this_process" { print $2 }' "$TMP/aref/summary.txt")
 [ "${nf:-0}" -gt 1 ] && ok "adaptive coupled run: Keff refactored as dt changed ($nf factorisations)" ||
     ko "adaptive coupled run: Keff refactored as dt changed" "$(cat "$TMP/aref/summary.txt")"
 $S "$TMP/fs.h5" -o "$TMP/ahalf" -q -t 1 $A --set time.end=0.02 2>/dev/null &&

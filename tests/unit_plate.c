@@ -25,7 +25,7 @@ static const double Q = 1000.0; /* test pressure, Pa */
 static plate_desc material(int dim, int nu, int nv, double lu, double lv, plate_edge e0,
                            plate_edge e1, plate_edge e2, plate_edge e3)
 {
-    plate_desc d = {dim, nu, nv, lu, lv, 0.004, 40e6, 0.3, 1800.0, 0.0, 0.0, {e0, e1, e2, e3}, 0, 1.0};
+    plate_desc d = {dim, nu, nv, lu, lv, 0.004, 40e6, 0.3, 1800.0, 0.0, 0.0, {e0, e1, e2, e3}, 0, 1.0, 0};
     return d;
 }
 
@@ -856,6 +856,171 @@ static void test_bad_input(void)
              "status %d: %s", st, e.msg);
 }
 
+/* ---- membrane tension of a beam held at both ends ---- */
+
+/* The clamped-clamped beam under a uniform load q with tension N (Woinowsky-Krieger 1950):
+ * D w'''' - N w'' = q has, with s = x - L/2 and k = sqrt(N / D),
+ *   w = q / (2 N) (L^2/4 - s^2) - C (cosh(k L/2) - cosh(k s)),  C = q L / (2 N k sinh(k L/2)),
+ * and N = EA / (2 L) int w'^2 closes it (EA = E t / (1 - nu^2)).  Returns the centre
+ * deflection and *N, the root found by bisection in log N with the integral by Simpson's rule. */
+static double membrane_exact(const plate_desc *d, double q, double *N)
+{
+    double L = d->lu, D = plate_rigidity(d), ea = d->E * d->thickness / (1 - d->poisson * d->poisson);
+    double lo = 1e-8, hi = 1e8, n = 0, C = 0, k = 0;
+    for (int it = 0; it < 200; it++) {
+        n = sqrt(lo * hi);
+        k = sqrt(n / D);
+        C = q * L / (2 * n * k * sinh(k * L / 2));
+        int m = 20000;
+        double hs = L / m, I = 0;
+        for (int i = 0; i <= m; i++) {
+            double s = -L / 2 + i * hs, dw = C * k * sinh(k * s) - q * s / n;
+            I += (i == 0 || i == m ? 1 : i % 2 ? 4 : 2) * dw * dw;
+        }
+        I *= hs / 3;
+        if (n - ea / (2 * L) * I < 0)
+            lo = n;
+        else
+            hi = n;
+    }
+    *N = n;
+    return q / (2 * n) * L * L / 4 - C * (cosh(k * L / 2) - 1);
+}
+
+/* Centre deflection (and tension, energy) of the beam under q by plate_static; nan on failure. */
+static double membrane_static(const plate_desc *d, double q, double *N, double *estrain)
+{
+    plate *p = new_plate(d, 1e-4);
+    if (!p)
+        return NAN;
+    mf_err e;
+    mf_err_clear(&e);
+    int nn = plate_nnodes(p);
+    double *pn = filled(nn, q), *w = malloc((size_t)nn * sizeof *w), ek;
+    int bad = failed(plate_static(p, NULL, pn, &e), "membrane plate_static", &e);
+    plate_deflection(p, w);
+    double wc = bad ? NAN : w[d->nu / 2];
+    *N = plate_axial_force(p);
+    plate_energy(p, &ek, estrain);
+    free(pn);
+    free(w);
+    plate_free(&p);
+    return wc;
+}
+
+static void test_membrane(void)
+{
+    /* (a) statics against the closed form, from 0.2 to 10 thicknesses of deflection */
+    static const double qs[3] = {1.0, 50.0, 1000.0};
+    for (int k = 0; k < 3; k++) {
+        double q = qs[k], Nx, Nh, Nf, es;
+        plate_desc d = beam(50, 0.5, PLATE_CLAMPED, PLATE_CLAMPED);
+        double wx = membrane_exact(&d, q, &Nx);
+        d.membrane = 1;
+        double wh = membrane_static(&d, q, &Nh, &es);
+        d.nu = 100;
+        double wf = membrane_static(&d, q, &Nf, &es);
+        d.membrane = 0;
+        double dummy, wl = membrane_static(&d, q, &dummy, &es);
+        double ew = fabs(wf / wx - 1), en = fabs(Nf / Nx - 1);
+        printf("# membrane statics q = %g Pa: w_c %.6g m (exact %.6g, linear %.6g: %.3g thicknesses), "
+               "N %.6g N/m (exact %.6g); error w 50 / 100 elements %.2e / %.2e, N %.2e / %.2e\n",
+               q, wf, wx, wl, wx / 0.004, Nf, Nx, fabs(wh / wx - 1), ew, fabs(Nh / Nx - 1), en);
+        TL_CHECK(ew < 1e-3 && en < 1e-3, "membrane beam statics = Woinowsky-Krieger's closed form within 0.1 %",
+                 "q = %g: w error %.3g, N error %.3g", q, ew, en);
+        TL_CHECK(fabs(wf / wx - 1) <= fabs(wh / wx - 1) + 1e-9, "membrane statics converge under refinement",
+                 "q = %g: 50 elements %.3g, 100 %.3g", q, fabs(wh / wx - 1), ew);
+    }
+
+    /* (b) free vibration from the static deflection at 6 thicknesses, dt = T/50 of the linear
+     * first mode.  A membrane beam steps by the midpoint form (alpha_m = alpha_f = 1/2) with the
+     * energy-consistent force, which keeps the energy exactly but for the Newton tolerance
+     * (1e-10 a step, 2,500 steps: 1e-6 asserted); Newmark's end-point form, N(y1) G y1, gained
+     * 28.6 times the energy in these 50 periods.  Generalized-alpha at dt = 20 T only loses it. */
+    for (int ga = 0; ga < 2; ga++) {
+        plate_desc d = beam(50, 0.5, PLATE_CLAMPED, PLATE_CLAMPED);
+        double T = 2 * PI / first_omega(&d);
+        d.membrane = 1, d.gen_alpha = ga, d.rho_inf = 0.5;
+        double dt = ga ? 20 * T : T / 50;
+        int nstep = ga ? 200 : 50 * 50;
+        plate *p = new_plate(&d, dt);
+        if (!p)
+            continue;
+        mf_err e;
+        mf_err_clear(&e);
+        double *q = filled(plate_nnodes(p), 1000.0), ek, es, e1 = 0, emin = INFINITY, emax = 0, eprev = INFINITY;
+        int bad = failed(plate_static(p, NULL, q, &e), "membrane plate_static", &e), grew = 0;
+        long it0 = plate_membrane_iterations(p);
+        for (int s = 1; !bad && s <= nstep; s++) {
+            bad = failed(plate_step(p, NULL, NULL, &e), "membrane plate_step", &e);
+            plate_energy(p, &ek, &es);
+            double en = ek + es;
+            if (s == 1)
+                e1 = en;
+            emin = fmin(emin, en), emax = fmax(emax, en);
+            grew += en > eprev * (1 + 1e-12);
+            eprev = en;
+        }
+        double its = (double)(plate_membrane_iterations(p) - it0) / nstep;
+        if (!ga) {
+            printf("# membrane free vibration, midpoint rule dt = T/50, 50 linear periods: energy within "
+                   "%+.3g / %+.3g of the first step's, %.2f Newton iterations per step\n",
+                   emin / e1 - 1, emax / e1 - 1, its);
+            TL_CHECK(!bad && emax / e1 - 1 < 1e-6 && 1 - emin / e1 < 1e-6,
+                     "membrane free vibration (midpoint rule): energy kept within 1e-6 over 50 periods",
+                     "%+.3g / %+.3g", emin / e1 - 1, emax / e1 - 1);
+        } else {
+            printf("# membrane free vibration, generalized-alpha 0.5, dt = 20 T: energy %.3g of the first "
+                   "step's after %d steps, %d rises; %.2f Newton iterations per step\n", eprev / e1, nstep, grew, its);
+            TL_CHECK(!bad && grew == 0 && eprev < e1, "membrane at dt = 20 T (generalized-alpha): energy never rises",
+                     "%d rises, end %.3g", grew, eprev / e1);
+        }
+        free(q);
+        plate_free(&p);
+    }
+
+    /* (c) restart bitwise; (d) bad descriptions */
+    plate_desc d = beam(50, 0.5, PLATE_CLAMPED, PLATE_PINNED);
+    d.membrane = 1, d.gen_alpha = 1, d.rho_inf = 0.5;
+    plate *p = new_plate(&d, 1e-3), *r = new_plate(&d, 1e-3);
+    if (p && r) {
+        mf_err e;
+        mf_err_clear(&e);
+        int nn = plate_nnodes(p);
+        double *pn = malloc((size_t)nn * sizeof *pn), *st = malloc(plate_state_len(p) * sizeof *st);
+        double *w1 = malloc((size_t)nn * sizeof *w1), *w2 = malloc((size_t)nn * sizeof *w2);
+        int bad = 0;
+        for (int s = 0; s < 200 && !bad; s++) {
+            for (int n = 0; n < nn; n++)
+                pn[n] = 500.0 * sin(2 * PI * 3 * s * 1e-3) * (1.0 + 0.01 * n);
+            bad = failed(plate_step(p, NULL, pn, &e), "plate_step", &e);
+            if (s == 99)
+                plate_get_state(p, st);
+            if (s == 99 && !bad)
+                bad = failed(plate_set_state(r, st, &e), "plate_set_state", &e);
+            if (s >= 100 && !bad)
+                bad = failed(plate_step(r, NULL, pn, &e), "plate_step", &e);
+        }
+        plate_deflection(p, w1);
+        plate_deflection(r, w2);
+        TL_CHECK(!bad && memcmp(w1, w2, (size_t)nn * sizeof *w1) == 0 && plate_axial_force(p) == plate_axial_force(r)
+                 && plate_axial_force(p) > 0, "membrane restart bitwise", "N %.17g / %.17g", plate_axial_force(p),
+                 plate_axial_force(r));
+        free(pn);
+        free(st);
+        free(w1);
+        free(w2);
+    }
+    plate_free(&p);
+    plate_free(&r);
+    d = beam(10, 0.1, PLATE_CLAMPED, PLATE_FREE);
+    d.membrane = 1;
+    expect_error(&d, 1e-4, (const char *[]){"both beam ends held", "clamped free", NULL}, "membrane cantilever rejected");
+    d = clamped(10, 4, 0.5, 0.12);
+    d.membrane = 1;
+    expect_error(&d, 1e-4, (const char *[]){"membrane tension is for beams", NULL}, "membrane plate rejected");
+}
+
 int main(void)
 {
     test_hermite();
@@ -873,5 +1038,6 @@ int main(void)
     test_set_dt();
     test_gen_alpha();
     test_bad_input();
+    test_membrane();
     return tl_finish();
 }
