@@ -89,8 +89,8 @@ test:
 	@sh tests/run.sh
 
 # the study pipeline (pipelines/study.mk) scaled to about 3 minutes on 2 cores: the 2-D tank,
-# rigid and with E = 20 MPa walls, at l0 = 0.008 m over two roll periods, two runs at once (the
-# E = 20 MPa strip passes 30 % of its span at t = 4.3 s: docs/results.md, "The coupling")
+# rigid and with E = 20 MPa walls (beams with membrane tension), at l0 = 0.008 m over two roll
+# periods, two runs at once
 DEMO_CASES ?= tank2d_rigid tank2d_e20
 demo: all
 	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.008 END=3.3 THREADS=1

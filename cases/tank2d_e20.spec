@@ -2,7 +2,8 @@
 # 2-D counterpart of the paper's tank (Zhang & Wan 2018, Ocean Engineering 152; docs/method.md
 # section 4): 0.9 m x 0.508 m, depth 0.093 m, the same 4 deg roll at T = 1.6312 s.  In 2-D an
 # elastic wall is a clamped-clamped Euler-Bernoulli beam standing for a unit-width strip of the
-# plate (bending stiffness per width D = E t^3 / (12 (1 - nu^2)), mass per length rho_s t).
+# plate (bending stiffness per width D = E t^3 / (12 (1 - nu^2)), mass per length rho_s t),
+# with the axial tension of its stretching (membrane = yes).
 [case]
 name = tank2d_e20
 dim = 2
@@ -50,10 +51,11 @@ rayleigh_a1 = 0.0128
 rayleigh_a2 = 5.01e-7
 element_size = 0.01        # m: 50 beam elements
 edges = clamped clamped
-max_deflection = 0.3       # of the 0.5 m span: this strip is about 20 times softer than the 3-D wall (static
-                           # 15 mm against 0.77 mm); when the wave piles up at the left wall (t = 2.3 s) it
-                           # passes the default 0.1 (50 mm, 12 thicknesses), where a linear beam, the paper's
-                           # 2-D model too, is only that model's answer
+membrane = yes             # the strip is held at both ends, so it stretches: this strip is about 20 times
+                           # softer than the 3-D wall (linear static deflection 15 mm against 0.77 mm), and
+                           # as a linear beam (Zhang & Wan's 2-D model) it resonates past 150 mm, 37
+                           # thicknesses, in the third roll cycle; its stretching's tension holds it
+                           # (docs/results.md, "The 2-D tank with membrane tension")
 
 [structure right]
 kind = wall
@@ -67,10 +69,11 @@ rayleigh_a1 = 0.0128
 rayleigh_a2 = 5.01e-7
 element_size = 0.01        # m: 50 beam elements
 edges = clamped clamped
-max_deflection = 0.3       # of the 0.5 m span: this strip is about 20 times softer than the 3-D wall (static
-                           # 15 mm against 0.77 mm); when the wave piles up at the left wall (t = 2.3 s) it
-                           # passes the default 0.1 (50 mm, 12 thicknesses), where a linear beam, the paper's
-                           # 2-D model too, is only that model's answer
+membrane = yes             # the strip is held at both ends, so it stretches: this strip is about 20 times
+                           # softer than the 3-D wall (linear static deflection 15 mm against 0.77 mm), and
+                           # as a linear beam (Zhang & Wan's 2-D model) it resonates past 150 mm, 37
+                           # thicknesses, in the third roll cycle; its stretching's tension holds it
+                           # (docs/results.md, "The 2-D tank with membrane tension")
 
 [probe A]
 type = displacement
