@@ -57,9 +57,8 @@ struct plate {
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 solution and workspace */
     int nfactor;              /* factorizations of Keff */
     /* membrane tension (beams held at both ends; NULL / 0 otherwise) */
-    double Ge[16];            /* element int N' N'^T */
     cholmod_sparse *G;        /* geometric stiffness on the free dofs: int w'^2 = y'G y */
-    cholmod_sparse *Keff;     /* kept: each step factors Keff + (1-af) N G */
+    cholmod_sparse *Keff;     /* kept: each step factors Keff + c G (membrane_step) */
     cholmod_factor *LN;       /* factor of that matrix (or of K + N G for statics) */
     cholmod_dense *Z;         /* Newton's derivative solve */
     double ea2l;              /* E t / (1 - nu^2) / (2 lu): N = ea2l y'G y */
@@ -318,10 +317,10 @@ static mf_status build_system(plate *p, mf_err *e)
     MF_CHECK(e, assemble(p, p->Ke, &p->K, e));
     MF_CHECK(e, assemble(p, p->Me, &p->M, e));
     if (d->membrane) {
-        double m0[16], m2[16], m20[16], pl[8];
-        herm_integrals(hu, m0, p->Ge, m2, m20, pl);
+        double m0[16], Ge[16], m2[16], m20[16], pl[8]; /* Ge = int N' N'^T */
+        herm_integrals(hu, m0, Ge, m2, m20, pl);
         p->ea2l = d->E * d->thickness / (1.0 - d->poisson * d->poisson) / (2.0 * d->lu);
-        MF_CHECK(e, assemble(p, p->Ge, &p->G, e));
+        MF_CHECK(e, assemble(p, Ge, &p->G, e));
     }
     return MF_OK;
 }
@@ -592,7 +591,7 @@ static mf_status newmark_factor(plate *p, double dt, mf_err *e)
         st = ok && p->c.status == CHOLMOD_OK ? MF_OK : chol_fail(p, "refactoring Keff", e);
     }
     if (p->G)
-        p->Keff = Keff; /* the membrane's steps factor Keff + (1-af) N G */
+        p->Keff = Keff; /* the membrane's steps factor Keff + c G */
     else
         cholmod_free_sparse(&Keff, &p->c);
     return st;

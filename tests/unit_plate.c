@@ -936,7 +936,7 @@ static void test_membrane(void)
      * first mode.  A membrane beam steps by the midpoint form (alpha_m = alpha_f = 1/2) with the
      * energy-consistent force, which keeps the energy exactly but for the Newton tolerance
      * (1e-10 a step, 2,500 steps: 1e-6 asserted); Newmark's end-point form, N(y1) G y1, gained
-     * 28.6 times the energy in these 50 periods.  Generalized-alpha at dt = 20 T only loses it. */
+     * 28.6 times the energy in these 50 periods (measured on a draft with that form, not kept).  Generalized-alpha at dt = 20 T only loses it. */
     for (int ga = 0; ga < 2; ga++) {
         plate_desc d = beam(50, 0.5, PLATE_CLAMPED, PLATE_CLAMPED);
         double T = 2 * PI / first_omega(&d);
