@@ -13,6 +13,16 @@ Per snapshot from T on (default 0.2 s), and their mean:
     pressure reaches 0 (in l0);
   - P/hydro: the fit against rho g (h - y) at y = h/4, h/2 and 3h/4.
 
+With --walls, over the same snapshots (particles matched by model index to the first
+snapshot, the model state):
+  - per lattice layer of the fluid, its mean vertical displacement (l0);
+  - per wall (the floor, the sides in x and z), how far the fluid's first lattice layer beside
+    it has moved away from it (l0; < 0: towards it);
+  - at the wall of largest x, the pressure of its first two particle layers (w1 at l0/2 behind
+    the fluid's face, w2 at 3 l0/2) and of the fluid's first two layers before it (f1, f2),
+    against rho g (h - y), per lattice height and their mean below 0.8 h, the middle 60 % of
+    the width.
+
 Needs h5py and numpy (Debian: python3-h5py).
 """
 import argparse
@@ -41,6 +51,7 @@ def main():
     ap.add_argument('run')
     ap.add_argument('--from', dest='t0', type=float, default=0.2)
     ap.add_argument('--margin', type=float, default=3.0)
+    ap.add_argument('--walls', action='store_true')
     a = ap.parse_args()
     snaps = sorted(glob.glob(os.path.join(a.run, 'snap', 'snap_*.h5')))
     if not snaps:
@@ -79,6 +90,51 @@ def main():
         m = np.mean(np.array(rows), axis=0)
         print('mean: shrink %.4f  G/(rho g) %.4f  (h - y0)/l0 %.3f  P/hydro ' % tuple(m[1:4]) +
               ' '.join('%.4f' % v for v in m[4:]))
+    if a.walls:
+        walls(snaps, a.t0, dim, l0, h, rho * g)
+
+
+def signed(v):
+    return '%+.3f' % (v if abs(v) >= 5e-4 else 0.0)  # no '-0.000'
+
+
+def walls(snaps, t0, dim, l0, h, rg):
+    f0 = h5py.File(snaps[0], 'r')
+    X0, ty = f0['position'][:], f0['type'][:]
+    X, P = [], []
+    for fn in snaps:
+        f = h5py.File(fn, 'r')
+        if float(f.attrs['time'][0]) >= t0:
+            X.append(f['position'][:])
+            P.append(f['pressure'][:])
+    if not X:
+        return
+    D, P = np.mean(X, axis=0) - X0, np.mean(P, axis=0)
+    fl = ty == 0
+    xf = X0[fl]
+    layer = np.rint((xf[:, 1] - xf[:, 1].min()) / l0).astype(int)
+    print('# vertical displacement per fluid layer (l0), bottom first:')
+    print(' '.join(signed(D[fl][layer == k, 1].mean() / l0) for k in range(layer.max() + 1)))
+    axes = [(0, 'x'), (2, 'z')] if dim == 3 else [(0, 'x')]
+    out = ['floor ' + signed(D[fl][layer == 0, 1].mean() / l0)]
+    for ax, nm in axes:
+        c = xf[:, ax]
+        for side, sel, sgn in (('low', np.abs(c - c.min()) < 0.1 * l0, 1), ('high', np.abs(c - c.max()) < 0.1 * l0, -1)):
+            out.append('%s %s %s' % (nm, side, signed(sgn * D[fl][sel, ax].mean() / l0)))
+    print('# the fluid\'s first layer beside each wall, moved away from it (l0): ' + ', '.join(out))
+    face = xf[:, 0].max() + l0 / 2
+    zmid = np.abs(X0[:, 2] - xf[:, 2].mean()) < 0.6 * (xf[:, 2].max() - xf[:, 2].min()) / 2 + 0.1 * l0 \
+        if dim == 3 else np.ones(len(ty), bool)
+    heights = np.unique(np.round(xf[:, 1], 9))
+    heights = heights[heights < h - l0]
+    print('# pressure / rho g (h - y) at the x-high wall: mean below 0.8 h; heights ' +
+          ' '.join('%.3g' % y for y in heights))
+    for nm, xc, kind in (('w2', face + 1.5 * l0, ty == 1), ('w1', face + 0.5 * l0, ty == 1),
+                         ('f1', face - 0.5 * l0, fl), ('f2', face - 1.5 * l0, fl)):
+        m = kind & zmid & (np.abs(X0[:, 0] - xc) < 0.1 * l0)
+        r = [P[m & (np.abs(X0[:, 1] - y) < 0.1 * l0)].mean() / (rg * (h - y)) for y in heights]
+        low = np.mean([v for v, y in zip(r, heights) if y < 0.8 * h])
+        print('%s %.3f: %s' % (nm, low, ' '.join('%.3f' % v for v in r)))
 
 
 if __name__ == '__main__':

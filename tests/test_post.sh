@@ -464,10 +464,16 @@ for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98)):
     open(sys.argv[1] + "/" + name + "/spec.txt", "w").write("[fluid]\ndensity = 998\ngravity = 9.81\n")
     for k, t in enumerate((0.0, 0.5)):
         x = x0.copy(); s = f if k else 1.0; x[:, 1] *= s
+        if k and f < 1:  # the side columns leave their walls: x low by 0.03 l0, x high by 0.05 l0
+            x[x0[:, 0] < l0, 0] += 0.03 * l0; x[x0[:, 0] > 19 * l0, 0] -= 0.05 * l0
+        # two wall layers beyond the x-high face (at 20 l0): w1 at hydrostatic, w2 10 % above
+        yw = (numpy.arange(30) + 0.5) * l0
+        xw = numpy.array([[20.5 * l0, y, 0] for y in yw] + [[21.5 * l0, y, 0] for y in yw])
+        pw = rho * g * (0.15 - xw[:, 1]) * numpy.where(xw[:, 0] > 21 * l0, 1.1, 1.0)
         with h5py.File(sys.argv[1] + "/%s/snap/snap_%06d.h5" % (name, k), "w") as h:
             h.attrs["dim"] = numpy.array([2], "i4"); h.attrs["time"] = numpy.array([t])
-            h["position"] = x; h["type"] = numpy.zeros(600, "i4")
-            h["pressure"] = rho / s * g * (0.15 * s - x[:, 1])
+            h["position"] = numpy.vstack([x, xw]); h["type"] = numpy.r_[numpy.zeros(600, "i4"), numpy.ones(60, "i4")]
+            h["pressure"] = numpy.r_[rho / s * g * (0.15 * s - x[:, 1]), pw]
 PY
 out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" 2>&1)
 echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
@@ -477,3 +483,14 @@ echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
     END { exit !(m == 2 && ok[1] && ok[2]) }' &&
     ok "column_packing.py: a lattice column at hydrostatic reads 0 / 1 / 0 l0; the same mass 2 % shorter 0.02 / 1.0204 / 0.6 l0" ||
     ko "column_packing.py on synthetic columns" "$out"
+# --walls: the layers' displacements (0; -0.02 (k + 1/2) l0), the side columns' moves away from
+# their walls (0; floor -0.01, x low 0.03, x high 0.05 l0) and the wall layers' pressures
+out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" --walls 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" --walls 2>&1)
+echo "$out" | awk '/^# vertical displacement/ { getline; m++; l[m] = $1 " " $2 " " $NF }
+    /^# the fluid.s first layer/ { sub(/.*\(l0\): /, ""); s[m] = $0 }
+    /^w2 / { w2[m] = $2 } /^w1 / { w1[m] = $2 } /^f1 / { f1[m] = $2 }
+    END { exit !(m == 2 && l[1] == "+0.000 +0.000 +0.000" && l[2] == "-0.010 -0.030 -0.590" &&
+        s[1] == "floor +0.000, x low +0.000, x high +0.000" && s[2] == "floor -0.010, x low +0.030, x high +0.050" &&
+        w2[1] == "1.100:" && w1[1] == "1.000:" && f1[1] == "1.000:") }' &&
+    ok "column_packing.py --walls: the layers, the side columns leaving their walls and the wall layers' pressures of synthetic columns" ||
+    ko "column_packing.py --walls on synthetic columns" "$out"
