@@ -68,14 +68,17 @@ def main():
     heights = [0.25 * h, 0.5 * h, 0.75 * h]
     print('# %s: dim %d, l0 %g m, water top %.4g m' % (a.run, dim, l0, h))
     print('# t s, shrink, G/(rho g), (h - y0)/l0, P/hydro at y = ' + ' '.join('%.3g' % y for y in heights))
-    rows = []
+    rows, every = [], []  # every: all particles' positions and pressures, for --walls
     for fn in snaps:
         f = h5py.File(fn, 'r')
         t = float(f.attrs['time'][0])
         if t < a.t0:
             continue
         fl = f['type'][:] == 0
-        x, P = f['position'][:][fl], f['pressure'][:][fl]
+        xa, Pa = f['position'][:], f['pressure'][:]
+        if a.walls:
+            every.append((xa, Pa))
+        x, P = xa[fl], Pa[fl]
         inner = (x[:, 0] > lo[0]) & (x[:, 0] < hi[0])
         if dim == 3:
             inner &= (x[:, 2] > lo[2]) & (x[:, 2] < hi[2])
@@ -91,25 +94,20 @@ def main():
         print('mean: shrink %.4f  G/(rho g) %.4f  (h - y0)/l0 %.3f  P/hydro ' % tuple(m[1:4]) +
               ' '.join('%.4f' % v for v in m[4:]))
     if a.walls:
-        walls(snaps, a.t0, dim, l0, h, rho * g)
+        walls(first['position'][:], first['type'][:], every, dim, l0, h, rho * g)
 
 
 def signed(v):
     return '%+.3f' % (v if abs(v) >= 5e-4 else 0.0)  # no '-0.000'
 
 
-def walls(snaps, t0, dim, l0, h, rg):
-    f0 = h5py.File(snaps[0], 'r')
-    X0, ty = f0['position'][:], f0['type'][:]
-    X, P = [], []
-    for fn in snaps:
-        f = h5py.File(fn, 'r')
-        if float(f.attrs['time'][0]) >= t0:
-            X.append(f['position'][:])
-            P.append(f['pressure'][:])
-    if not X:
+def walls(X0, ty, every, dim, l0, h, rg):
+    """--walls: X0, ty of the first snapshot; every: (positions, pressures) of the snapshots
+    from T on."""
+    if not every:
         return
-    D, P = np.mean(X, axis=0) - X0, np.mean(P, axis=0)
+    D = np.mean([x for x, _ in every], axis=0) - X0
+    P = np.mean([p for _, p in every], axis=0)
     fl = ty == 0
     xf = X0[fl]
     layer = np.rint((xf[:, 1] - xf[:, 1].min()) / l0).astype(int)
