@@ -177,6 +177,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
         p->initial = (int)real(s, sec, "initial");
         p->load_model = (int)real(s, sec, "load");
         p->load_source = (int)real(s, sec, "load_source");
+        p->load_clamp = (int)real(s, sec, "load_clamp");
         p->interp_radius = real(s, sec, "interp_radius");
         p->max_deflection = real(s, sec, "max_deflection");
         p->membrane = (int)real(s, sec, "membrane");
@@ -325,6 +326,7 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->surf_dense = real(s, mp, "surface_dense");
     c->grad = (int)real(s, mp, "gradient");
     c->clamp_neg = (int)real(s, mp, "clamp_negative");
+    c->wall_dens = (int)real(s, mp, "wall_density");
     c->coll_dist = real(s, mp, "collision_distance");
     c->coll_e = real(s, mp, "collision_restitution");
     c->coll_wall = real(s, mp, "collision_distance_wall");

@@ -37,6 +37,7 @@ typedef struct case_structure {
     int initial;          /* STRUCT_REST or STRUCT_STATIC */
     int load_model;       /* 0 auto, 1 kernel (eq. 21), 2 consistent (couple.h) */
     int load_source;      /* 0 wall particles' pressures, 1 extrapolated from the fluid */
+    int load_clamp;       /* load_source = fluid: the extrapolated pressure at least 0 */
     double interp_radius; /* l0 */
     double max_deflection; /* fraction of the shorter span (couple.h) */
     int membrane;          /* 2-D beams held at both ends: axial tension of the stretching (plate.h) */
@@ -80,7 +81,7 @@ typedef struct mf_case {
     int coll_wall_all;        /* mps.collision_wall_all: coll_wall for every fluid particle */
     double gamma_time;        /* s: gamma = min(1, dt / gamma_time) when > 0 */
     double surf_dense;        /* -: never free surface at n >= surf_dense n0; 0: off */
-    int grad, ppe_maxit, precond, clamp_neg, wall_limit, escape_limit;
+    int grad, ppe_maxit, precond, clamp_neg, wall_dens, wall_limit, escape_limit;
     double hydro_split;
     double split_col, split_q_off, split_q_full; /* l0, -, - */
     double shift_cap, skin;         /* l0 */

@@ -97,6 +97,11 @@ static const spec_keydef KEYS[] = {
   "pressures eq. 21 averages: fluid: each wall particle's pressure extrapolated from its fluid neighbours with "
   "the hydrostatic and rigid-acceleration term (no one-sided PPE row: unbiased, and stable for light walls); "
   "wall: the wall particles' own PPE pressures (the paper; 4-6 % high, and unstable for light walls)"},
+ {"structure", "load_clamp", SPEC_BOOL, "-", 0, 1, "no", NULL, SPEC_ELASTIC,
+  "load_source = fluid: yes takes each wall particle's extrapolated pressure as at least 0, as the fluid's "
+  "gradient and the pressure probes take the acting pressure under mps.clamp_negative: water does not pull the "
+  "wall, and below 0 the extrapolation reaches above the water's surface (-36 to -43 Pa at the static plate's "
+  "top, docs/results.md \"The wall rows' density term\"); no: the extrapolation as it is"},
  {"structure", "max_deflection", SPEC_REAL, "-", 1e-4, 1, "0.1", NULL, SPEC_ELASTIC,
   "a deflection above this fraction of the structure's shorter span stops the coupled run (exit 1): the linear "
   "small-deflection plate and beam have no membrane stiffening (but for a 2-D beam with membrane = yes), so "
@@ -194,6 +199,12 @@ static const spec_keydef KEYS[] = {
   "around it like a bubble of air); 0: off, the paper's rule"},
  {"mps", "gradient", SPEC_ENUM, "-", 0, 0, "sum", "sum|min", 0,
   "pressure gradient: sum = the paper's (P_j + P_i) form, minus the adjoint of the divergence: the projection cannot add kinetic energy; min = classic (P_j - P_min): not energy-stable, grows faster at smaller dt"},
+ {"mps", "wall_density", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
+  "the density term (n - n0) / n0 of eq. 8 in the wall particles' PPE rows as in the fluid's (the paper's); no: "
+  "the wall rows keep the divergence term only.  A wall particle cannot move, so its density term only pushes the "
+  "fluid at its kernel's edge away: at rest its pressure reads up to 27 % above hydrostatic, the fluid's first "
+  "layer stands off 0.05-0.09 l0 and reads 5-7 % low, and loads on elastic walls read low with it "
+  "(docs/results.md, \"The wall rows' density term\")"},
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "use max(P, 0) in the pressure gradient (negative pressures from the PPE pull particles into clumps)"},
  {"mps", "hydrostatic_split", SPEC_REAL, "l0", 0, 1000, "0", NULL, 0,

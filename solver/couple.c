@@ -16,7 +16,7 @@ typedef struct cplate {
     int sidx;                  /* index in the model's structures */
     const model_structure *ms;
     plate *pl;
-    int nn, load, source, baffle;
+    int nn, load, source, clamp, baffle; /* clamp: structure.load_clamp */
     double face;               /* tank-frame coordinate of the wetted face (walls) or mid-plane (baffles) */
     double area;               /* A_n of eq. 21: lcell^2 (beams lcell) */
     /* eq. 21: node n -> particles f_id[f_off[n] .. f_off[n + 1]) (model ids), weights, face */
@@ -312,6 +312,7 @@ mf_status couple_new(const mf_model *m, const mf_case *c, double dt, couple **ou
         q->nn = p->nnodes;
         q->wlim = cs->max_deflection;
         q->source = cs->load_source;
+        q->clamp = cs->load_clamp;
         int free_edge = 0;
         for (int d = 0; d < p->nedges; d++)
             free_edge |= p->edge[d] == 1; /* PLATE_FREE */
@@ -391,8 +392,10 @@ static void accel_at(const motion *mo, double t, accel_field *f)
 }
 
 /* load_source = fluid: wall particle i's pressure extrapolated from its fluid neighbours,
- * sum_j W_ij (P_j + rho (g - a_i) . (x_i - x_j)) / sum_j W_ij (earth frame). */
-static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *mo, const accel_field *f, int i)
+ * sum_j W_ij (P_j + rho (g - a_i) . (x_i - x_j)) / sum_j W_ij (earth frame); at least 0 with
+ * structure.load_clamp (below 0 the extrapolation reaches above the water's surface: the
+ * static plate's top reads -36 to -43 Pa without it). */
+static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *mo, const accel_field *f, int clamp, int i)
 {
     if (i >= s->nl.np || !s->need[i])
         return 0; /* no list: no fluid can reach it */
@@ -417,7 +420,8 @@ static double fluid_pressure(const couple *cp, const mps_sys *s, const motion *m
         sw += w;
         swp += w * (mps_acting_pressure(s, j) + cp->rho * dp);
     }
-    return sw > 0 ? swp / sw : 0;
+    double pw = sw > 0 ? swp / sw : 0;
+    return clamp && pw < 0 ? 0 : pw;
 }
 
 /* cp->slot from s->id: where each model particle sits now (the fluid re-sorts them). */
@@ -438,7 +442,7 @@ static void loads(couple *cp, int k, const mps_sys *s, const motion *mo, double 
         accel_at(mo, t, &af);
     for (int u = 0; u < q->nu; u++) {
         int id = q->u_id[u], i = cp->slot[id];
-        cp->pw[id] = q->source == SRC_FLUID ? fluid_pressure(cp, s, mo, &af, i) : s->p[i];
+        cp->pw[id] = q->source == SRC_FLUID ? fluid_pressure(cp, s, mo, &af, q->clamp, i) : s->p[i];
     }
     const double lp = q->ms->load_pressure;
     for (int n = 0; n < q->nn; n++) {

@@ -125,6 +125,7 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
     p->clamp_neg = c->clamp_neg;
+    p->wall_dens = c->wall_dens;
     p->wall_limit = c->wall_limit;
     p->hydro_split = c->hydro_split;
     p->split_col = c->split_col * m->l0;
@@ -706,8 +707,10 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             bv[k0] = diag;
             nz = kk;
             rp[ri + 1] = (nbr_off)(kk - k0);
-            /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap */
-            s->rhs[ri] = -(cdiv * div - cpc * (s->n[i] - p->n0) / p->n0);
+            /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap; without
+             * mps.wall_density a wall row keeps the divergence term only */
+            double ci = p->wall_dens || s->type[i] != PT_WALL ? cpc : 0; /* mps.wall_density */
+            s->rhs[ri] = -(cdiv * div - ci * (s->n[i] - p->n0) / p->n0);
             s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
         }
         ab->col = bc, ab->val = bv, ab->cap = cap, ab->nz = nz, ab->oom = oom;

@@ -40,6 +40,7 @@ typedef struct mps_params {
     double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */
     int clamp_neg;                /* gradient of max(P, 0) */
+    int wall_dens;                /* the density term in the wall rows too (mps.wall_density) */
     int wall_limit;               /* walls' inner surfaces are a hard limit for fluid */
     double hydro_split;           /* > 0: R, hydrostatic below this many l0 under the local top
                                    * of the fluid, applied exactly; the PPE and the gradient

@@ -6,6 +6,8 @@
 #  - from rest the coupled run holds (no NaN, no wall-limit correction, none escaped) and its
 #    mean deflection is reported against the static one (the 2 % check of issue 14 needs the
 #    2 s settling of make verify);
+#  - structure.load_clamp = yes keeps every nodal load at least 0 (the beam's dry top reads below
+#    0 without it);
 #  - a light wall (1800 kg/m^3, the paper's 7.2 kg/m^2 class) makes the staggered scheme unstable:
 #    the run must stop, exit 1, naming the structure, the step and the added-mass effect;
 #  - stopped and resumed, and killed with SIGKILL and resumed, a coupled run ends bitwise like an
@@ -37,6 +39,21 @@ $BIN/mpsfem-post probes "$TMP/rest" -o "$TMP/rest.csv" >/dev/null
 paste -d, "$TMP/rest.csv" /dev/null | awk -F, -v s="$(sed -n 2p "$TMP/st.csv")" 'BEGIN { split(s, st, ",") }
     NR > 1 && $1 >= 0.1 { n++; for (k = 2; k <= 4; k++) m[k] += $k }
     END { for (k = 2; k <= 4; k++) printf "# mean deflection 0.1-0.2 s at probe %d: %+.2f %% from the static one\n", k - 1, 100 * (m[k] / n / st[k] - 1) }'
+
+# structure.load_clamp: above the water (y > 0.15 m) the fluid's extrapolated pressure reaches
+# below 0 at the beam's top nodes; with the clamp every nodal load is at least 0, without it the
+# top nodes read below 0 (measured -10.6 Pa after 0.01 s): the check tells the two apart
+for v in yes no; do
+    $BIN/mpsfem-pre $C -o "$TMP/cl$v.h5" -q --set structure.right.load_clamp=$v &&
+        $S "$TMP/cl$v.h5" -o "$TMP/cl$v" -q -t 1 --set time.end=0.01 --set time.snapshot_interval=0.01 2>"$TMP/cl.err" ||
+        ko "load_clamp = $v run" "$(cat "$TMP/cl.err")"
+done
+pmin() { /usr/bin/python3 -c "import h5py,sys; print('%.6g' % h5py.File(sys.argv[1])['structures/right/pressure'][:].min())" "$(ls "$1"/snap/snap_*.h5 | tail -1)"; }
+py=$(pmin "$TMP/clyes") pn=$(pmin "$TMP/clno")
+echo "# smallest nodal load after 0.01 s: $py Pa with load_clamp = yes, $pn Pa with no"
+awk -v a="$py" -v b="$pn" 'BEGIN { exit !(a >= 0 && b < 0) }' &&
+    ok "load_clamp = yes: no nodal load below 0 (without it the beam's dry top reads $pn Pa)" ||
+    ko "load_clamp = yes: no nodal load below 0, and without it some" "yes: $py Pa, no: $pn Pa"
 
 # the light wall: the instability is detected, not run through
 $S "$TMP/light.h5" -o "$TMP/light" -q -t 1 --set time.end=0.05 2>"$TMP/light.err"

@@ -8,6 +8,11 @@
 #    3 l0 / h (L2) and their mean within 1.5 l0 / h (15 % here) of rho g (h - y): first order in
 #    l0 / h, the same bound as in 2-D (tests/fluid_check.py hydro); measured L2 13.5 %, mean
 #    +7.1 %: the wall loads eq. 21 reads are that much high at 10 layers.
+#  - mps.wall_density = no (the wall rows without the density term) in the large-step scheme's
+#    fluid: the same column to 0.6 s, averaged over 0.3..0.6 s, the outer wall layer (w2, 3 l0/2
+#    behind the x-high face, below 0.8 h) within 1.5 l0 / h (15 %) of rho g (h - y), the bound on
+#    the wall particles' mean above (scripts/column_packing.py --walls); measured 0.931.  With the
+#    density term (the default) it reads 2.077: the check fails there.
 #  - free first-mode sloshing (cases/slosh3d_deep.spec: slosh2d_deep's start at half size in a
 #    slice 4 spacings wide, 12 layers, two periods): the period within 3 % of linear theory on
 #    the model's effective geometry, as in 2-D; measured +0.2 % (R^2 0.998).
@@ -30,6 +35,15 @@ $BIN/mpsfem-solver "$TMP/h.h5" -o "$TMP/h" --threads 1 --quiet --set time.end=1.
     2>"$TMP/err" || ko "3-D hydrostatic run" "$(cat "$TMP/err")"
 check "3-D hydrostatic" hydro "$TMP/h" 0.1 0.1 0.5 0.03 3
 check "3-D hydrostatic" contained "$TMP/h" 0 0.1 0 0.005 0
+
+$BIN/mpsfem-pre cases/hydrostatic3d.spec -o "$TMP/hw.h5" -q $(sh scripts/large_step.sh pre 3) --set mps.wall_density=no
+$BIN/mpsfem-solver "$TMP/hw.h5" -o "$TMP/hw" --threads 1 --quiet --set time.end=0.6 --set time.snapshot_interval=0.05 \
+    2>"$TMP/err" || ko "3-D hydrostatic run, wall_density = no" "$(cat "$TMP/err")"
+w2=$($PY scripts/column_packing.py "$TMP/hw" --walls --from 0.3 2>&1 | awk '$1 == "w2" { sub(":", "", $2); print $2 }')
+echo "# wall_density = no: outer wall layer w2 at ${w2:-?} of rho g (h - y) below 0.8 h"
+awk -v r="$w2" 'BEGIN { exit !(r != "" && r > 0.85 && r < 1.15) }' &&
+    ok "3-D hydrostatic, wall_density = no: outer wall layer within 15 % of rho g (h - y) ($w2)" ||
+    ko "3-D hydrostatic, wall_density = no: outer wall layer within 15 % of rho g (h - y)" "${w2:-no value}"
 
 $BIN/mpsfem-pre cases/slosh3d_deep.spec -o "$TMP/s.h5" -q
 $BIN/mpsfem-solver "$TMP/s.h5" -o "$TMP/s" --threads 1 --quiet 2>"$TMP/err" || ko "3-D sloshing run" "$(cat "$TMP/err")"
