@@ -434,6 +434,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         rs.ppe_max = last.ppe_iter > rs.ppe_max ? last.ppe_iter : rs.ppe_max;
         rs.rebuilds += last.rebuilt;
         rs.wall_fixed += last.wall_fixed;
+        rs.warnings += last.wall_fixed > 0; /* a step with corrections counts once, as the other nets */
         if (last.wall_fixed && !o->quiet && now() - rs.last_warn_wall > WARN_EVERY && (rs.last_warn_wall = now()) > 0)
             fprintf(stderr, "mpsfem-solver: warning: the wall limit put %d fluid particle%s back at step %ld (t = %.6g s; the "
                             "first at %.4g %.4g %.4g m in the tank frame); %ld corrections so far\n",

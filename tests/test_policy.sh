@@ -119,6 +119,16 @@ n3=$(val neighbour_rebuilds "$TMP/k3") n6=$(val neighbour_rebuilds "$TMP/k6")
 [ -n "$n3" ] && [ -n "$n6" ] && [ "$n6" -lt "$n3" ] \
     && ok "mps.neighbour_skin acts: $n3 rebuilds at 0.3 l0, $n6 at 0.6 l0" || ko "mps.neighbour_skin acts" "$n3 / $n6: $(cat "$TMP/err")"
 
+# -- wall-limit corrections are a safety net that fired: the dam break at a fixed dt = 5e-4 s
+# has fluid put back on the walls (516 corrections over 126 steps, none escaped); each step with
+# corrections is warned and counts once in the summary's warnings (it counted none before)
+$S "$TMP/db.h5" -o "$TMP/w1" --threads 1 --set time.adaptive=no --set time.dt=5e-4 --set time.end=0.2 2>"$TMP/err"; rc=$?
+nw=$(val wall_corrections "$TMP/w1") nwarn=$(val warnings "$TMP/w1")
+[ $rc -eq 0 ] && [ "${nw:-0}" -gt 0 ] && [ "$(val escaped "$TMP/w1")" = 0 ] && [ "${nwarn:-0}" -gt 0 ] && [ "$nwarn" -le "$nw" ] \
+    && grep -Eq "^mpsfem-solver: warning: the wall limit put [0-9]+ fluid particles? back at step [0-9]+ \(t = [0-9.e-]+ s; the first at .* m in the tank frame\); [0-9]+ corrections so far$" "$TMP/err" \
+    && ok "wall-limit corrections: counted ($nw), warned, and the $nwarn steps with them in the summary's warnings" \
+    || ko "wall-limit corrections: counted, warned, in the summary's warnings" "rc $rc, $nw corrections, $nwarn warnings: $(cat "$TMP/err")"
+
 # -- particles escaping are a numerical failure: the dam break at a fixed dt = 1e-3 s (ten times
 # what its flow allows) loses its first particle at step 80; mps.escape_limit lets that many
 # through, counted in the summary
