@@ -709,7 +709,7 @@ static mf_status assemble(mps_sys *s, double dt, mf_err *e)
             rp[ri + 1] = (nbr_off)(kk - k0);
             /* eq. 8: lap P = (1 - gamma) rho/dt div V* - gamma rho/dt^2 (n* - n0)/n0; A = -lap; without
              * mps.wall_density a wall row keeps the divergence term only */
-            double ci = p->wall_dens || s->type[i] != PT_WALL ? cpc : 0; /* mps.wall_density */
+            double ci = p->wall_dens || s->type[i] != PT_WALL ? cpc : 0;
             s->rhs[ri] = -(cdiv * div - ci * (s->n[i] - p->n0) / p->n0);
             s->sol[ri] = s->p[i] - (s->split.on ? s->split.R[i] : 0); /* warm start: the PPE solves for P - R */
         }
