@@ -27,7 +27,7 @@ LS2=$(sh scripts/large_step.sh pre 2) LS3=$(sh scripts/large_step.sh pre 3)
 # pressure, no pressure-acceleration limit, dt_max from the spacing)
 large() { sh scripts/large_step.sh run "$1"; }
 
-echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,e_D,reps" >"$CSV"
+echo "name,scene,dim,l0_m,scheme,dt_mode,ramp,threads,t_end_s,status,wall_s,steps,dt_min_s,dt_max_s,ppe_iter_mean,particles,fluid_particles,particle_steps_per_s,peak_memory_mb,wall_corrections,escaped,time_neighbours_s,time_explicit_s,time_density_surface_s,time_ppe_assembly_s,time_ppe_solve_s,time_correction_s,time_coupling_s,time_output_s,ref,e_W,e_P_rms,e_P_peak,e_D,reps,steps_redone,steps_over_accept" >"$CSV"
 
 key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
@@ -54,7 +54,7 @@ run() {
         time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
         row="$row,$(key "$d" $k)"
     done
-    echo "$row,,,,,,$reps" >>"$CSV"
+    echo "$row,,,,,,$reps,$(key "$d" steps_redone),$(key "$d" steps_over_accept)" >>"$CSV"
     echo "$(key "$d" status)  $w s  $(key "$d" steps) steps  $(key "$d" wall_corrections) corrections" >&2
 }
 # err NAME REF [probe_error options]: the run's probe errors against run REF, into its row

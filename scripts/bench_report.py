@@ -31,6 +31,13 @@ def fmt(x, f="%.3g"):
     return "-" if x != x else f % x
 
 
+def redone(r):
+    """steps taken again under time.step_accept, and those kept above its bound (- before the
+    bench recorded them)"""
+    a, b = r.get("steps_redone") or "", r.get("steps_over_accept") or ""
+    return "%s (%s)" % (a, b) if a else "-"
+
+
 def err_of(r):
     """the run's error: the worst of the wave height's, the pressure window means' and the
     wall deflection's rms"""
@@ -67,34 +74,35 @@ def main(argv):
              "compare ratios within one report.\n" % (" QUICK=1" if quick else "", sh("date -u +%Y-%m-%d"), cpu,
                                                        os.cpu_count(), commit))
     L.append("Schemes: **shipped** = the cases as shipped (dt = 1e-4 s, the paper's gamma = 0.01); **large** = the "
-             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`, in 3-D for all fluid particles, `mps.surface_dense = 1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
-             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max the spring limit at rest, 0.21 l0 s/m, at most 2e-3 s or 0.2 l0 s/m).  Errors "
+             "large-step scheme (`mps.gamma_time = 0.005` s, `mps.shifting = 0.02`, `mps.collision_distance_wall = 0.9`, in 3-D for all fluid particles, `mps.surface_dense = 1`, in 3-D the Laplacian radius `mps.re_laplacian = 3.1`; `scripts/large_step.sh`, docs/method.md section 1.6), at "
+             "a fixed step or adaptive (velocity Courant 0.2, `time.cfl_accel = 0`, dt_max the spring limit at rest, 0.21 l0 s/m, at most 2e-3 s or 0.2 l0 s/m; with elastic walls at most 1e-3 s and generalized-alpha plates, rho_inf = 0.5; a step whose pressure correction moves a particle more than 0.2 l0 is halved and taken again, `time.step_accept`).  Errors "
              "(scripts/probe_error.py) are against the row named in `ref`, the shipped scheme at the paper's step: "
              "e_W the wave height at W (rms relative to its range), e_P the 10 ms window means of the pressure at "
              "P (rms relative to the largest, and the worst per-period peak), e_D the worst wall deflection at "
              "A-F (rms relative to its largest).  Short runs (QUICK) end before the waves and impacts are "
              "large: their relative errors are of small signals.\n")
     L.append("## Runs\n")
-    L.append("| run | status | wall s | steps | dt s | PPE it | particle-steps/s | MB | corrections | escaped | e_W | e_P rms | e_P peak | e_D | ref |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    L.append("| run | status | wall s | steps | dt s | PPE it | particle-steps/s | MB | corrections | escaped | redone (kept above) | e_W | e_P rms | e_P peak | e_D | ref |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     front = pareto(rows)
     for i, r in enumerate(rows):
         dt = "%s..%s" % (fmt(num(r, "dt_min_s")), fmt(num(r, "dt_max_s")))
-        L.append("| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        L.append("| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["name"], " *" if i in front else "", r["status"], fmt(num(r, "wall_s"), "%.2f"), r["steps"], dt,
             fmt(num(r, "ppe_iter_mean"), "%.0f"), fmt(num(r, "particle_steps_per_s")), fmt(num(r, "peak_memory_mb"), "%.0f"),
-            r["wall_corrections"], r["escaped"], fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak")),
+            r["wall_corrections"], r["escaped"], redone(r), fmt(num(r, "e_W")), fmt(num(r, "e_P_rms")), fmt(num(r, "e_P_peak")),
             fmt(num(r, "e_D")), r["ref"] or "-"))
     L.append("\n`*`: on the Pareto front of wall time against error (no other run is both faster and more accurate).\n")
     sweep = [r for r in rows if r["name"].endswith("-3periods")]
     if sweep:
-        clean = [r for r in sweep if r["status"] == "ok" and r["wall_corrections"] == "0" and r["escaped"] == "0"]
+        clean = [r for r in sweep if r["status"] == "ok" and r["wall_corrections"] == "0" and r["escaped"] == "0"
+                 and (r.get("steps_over_accept") or "0") == "0"]
         L.append("## Robustness: the large-step scheme over three roll periods\n")
         L.append("%d of %d runs of the rigid 2-D tank (spacings and starts as named) ended ok with no wall-limit "
-                 "correction and none escaped:\n" % (len(clean), len(sweep)))
+                 "correction, none escaped and no step kept above `time.step_accept`:\n" % (len(clean), len(sweep)))
         for r in sweep:
-            L.append("- %s: %s, %s corrections, %s escaped, %s steps (dt %s..%s s), %s s" % (
-                r["name"], r["status"], r["wall_corrections"], r["escaped"], r["steps"], fmt(num(r, "dt_min_s")),
+            L.append("- %s: %s, %s corrections, %s escaped, %s steps redone (kept above the bound), %s steps (dt %s..%s s), %s s" % (
+                r["name"], r["status"], r["wall_corrections"], r["escaped"], redone(r), r["steps"], fmt(num(r, "dt_min_s")),
                 fmt(num(r, "dt_max_s")), fmt(num(r, "wall_s"), "%.1f")))
         L.append("")
     steps = [r for r in rows if "-large-adaptive-dt_max=" in r["name"]]
