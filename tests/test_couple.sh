@@ -4,8 +4,12 @@
 #    against the clamped-clamped Euler-Bernoulli beam's Green's function integrated over the
 #    triangular load (values below: 0.12201, 0.18264, 0.08457 mm at y = 0.05, 0.10, 0.15 m), 0.5 %;
 #  - from rest the coupled run holds (no NaN, no wall-limit correction, none escaped) and its
-#    mean deflection is reported against the static one (the 2 % check of issue 14 needs the
-#    2 s settling of make verify);
+#    mean deflection is reported against the static one;
+#  - the large-step scheme as `make study SCHEME=large` runs it (scripts/large_step.sh pre 2 and
+#    run 0.005 coupled: the adaptive step up to 1e-3 s, the wall rows' density term and the
+#    clamped load as by default) settles to the static deflection within issue 14's 2 % over
+#    0.2..2 s (measured -0.63 / -1.11 / -1.31 %; with load_source = wall it fails, +4.0..+4.2 %;
+#    at the paper's dt = 1e-4 s the same check takes minutes and is in make verify);
 #  - structure.load_clamp = yes keeps every nodal load at least 0 (the beam's dry top reads below
 #    0 without it);
 #  - a light wall (1800 kg/m^3, the paper's 7.2 kg/m^2 class) makes the staggered scheme unstable:
@@ -39,6 +43,17 @@ $BIN/mpsfem-post probes "$TMP/rest" -o "$TMP/rest.csv" >/dev/null
 paste -d, "$TMP/rest.csv" /dev/null | awk -F, -v s="$(sed -n 2p "$TMP/st.csv")" 'BEGIN { split(s, st, ",") }
     NR > 1 && $1 >= 0.1 { n++; for (k = 2; k <= 4; k++) m[k] += $k }
     END { for (k = 2; k <= 4; k++) printf "# mean deflection 0.1-0.2 s at probe %d: %+.2f %% from the static one\n", k - 1, 100 * (m[k] / n / st[k] - 1) }'
+
+# the large-step scheme from rest, 2 s at its adaptive step: within 2 % of the static deflection
+$BIN/mpsfem-pre $C -o "$TMP/ls.h5" -q $(sh scripts/large_step.sh pre 2) &&
+    $S "$TMP/ls.h5" -o "$TMP/ls" -q -t 1 --set time.end=2 $(sh scripts/large_step.sh run 0.005 coupled) 2>"$TMP/ls.err" ||
+    ko "large-step scheme from rest" "$(cat "$TMP/ls.err")"
+$BIN/mpsfem-post probes "$TMP/ls" -o "$TMP/ls.csv" >/dev/null
+awk -F' = ' '$1 == "status" { s = $2 } $1 == "wall_corrections" { c = $2 } $1 == "escaped" { x = $2 } $1 == "steps_over_accept" { a = $2 }
+    END { exit !(s == "ok" && c == 0 && x == 0 && a == 0) }' "$TMP/ls/summary.txt" &&
+    ok "large-step scheme from rest, 2 s: status ok, no wall-limit correction, none escaped, no step kept above step_accept" ||
+    ko "large-step scheme from rest, 2 s: status ok, no wall-limit correction, none escaped, no step kept above step_accept" "$(cat "$TMP/ls/summary.txt")"
+equilibrium "2-D, the large-step scheme at its adaptive step (issue 14)" "$TMP/st.csv" "$TMP/ls.csv" 0.2 2 0.02
 
 # structure.load_clamp: above the water (y > 0.15 m) the fluid's extrapolated pressure reaches
 # below 0 at the beam's top nodes; with the clamp every nodal load is at least 0, without it the
