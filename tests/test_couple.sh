@@ -80,9 +80,7 @@ grep -q '^status = failed$' "$TMP/light/summary.txt" && ok "light wall: summary 
 
 # restart and SIGKILL
 K="--set time.end=0.04 --set time.output_interval=1e-4 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=7"
-t0=$(date +%s%N)
 $S "$TMP/fs.h5" -o "$TMP/ref" -q -t 1 $K 2>"$TMP/ref.err" || ko "restart reference" "$(cat "$TMP/ref.err")"
-tref=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
 grep -q '^structure_right_wmax_m = ' "$TMP/ref/summary.txt" && ok "summary reports the structure's largest deflection" ||
     ko "summary reports the structure's largest deflection" "$(cat "$TMP/ref/summary.txt")"
 $S "$TMP/fs.h5" -o "$TMP/half" -q -t 1 $K --set time.end=0.021 2>/dev/null &&
@@ -92,15 +90,24 @@ $S "$TMP/fs.h5" -o "$TMP/half" -q -t 1 $K --set time.end=0.021 2>/dev/null &&
 kills=0 bad=0 notes=""
 for i in 1 2 3 4 5 6; do
     d="$TMP/kill$i"
-    f=$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", (0.3 + 0.6 * rand()) * '"$tref"' }')
+    # the moment: after the checkpoint of a random step (of the run's 400) and a random 0-40 ms
+    # more, whatever the machine's speed (a fraction of the reference's wall time missed runs
+    # that went faster than the reference under another test's load)
+    at=$(awk -v i=$i 'BEGIN { srand(i); printf "%d", 50 + int(300 * rand()) }')
+    f=$(awk -v i=$i 'BEGIN { srand(i + 100); printf "%.3f", 0.04 * rand() }')
     $S "$TMP/fs.h5" -o "$d" -q -t 1 $K 2>/dev/null &
     pid=$!
+    while kill -0 $pid 2>/dev/null; do
+        last=$(ls "$d"/ckpt 2>/dev/null | sed -n 's/^ckpt_0*\([0-9][0-9]*\)\.h5$/\1/p' | sort -n | tail -1)
+        [ -n "$last" ] && [ "$last" -ge "$at" ] && break
+        sleep 0.01
+    done
     sleep "$f"
     kill -0 $pid 2>/dev/null && kill -KILL $pid 2>/dev/null
     wait $pid
     rc=$?
     if [ $rc -ne 137 ] || ! ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
-        notes="$notes [$i: exit $rc after $f s, no kill of a checkpointed run]"
+        notes="$notes [$i: exit $rc, aimed after step $at + $f s, no kill of a checkpointed run]"
         continue
     fi
     kills=$((kills + 1))
