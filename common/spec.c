@@ -96,14 +96,15 @@ static const spec_keydef KEYS[] = {
  {"structure", "load_source", SPEC_ENUM, "-", 0, 0, "fluid", "wall|fluid", SPEC_ELASTIC,
   "pressures eq. 21 averages: fluid: each wall particle's pressure extrapolated from its fluid neighbours with "
   "the hydrostatic and rigid-acceleration term (no one-sided PPE row: unbiased, and stable for light walls); "
-  "wall: the wall particles' own PPE pressures (the paper; 4-6 % high, and unstable for light walls)"},
+  "wall: the wall particles' own PPE pressures (the paper; on the static 2-D beam 4-6 % high over 0.2..0.4 s, "
+  "9-10 % over 0.2..2 s, and unstable for light walls)"},
  {"structure", "load_clamp", SPEC_BOOL, "-", 0, 1, "yes", NULL, SPEC_ELASTIC,
   "load_source = fluid: yes takes each wall particle's extrapolated pressure as at least 0, as the fluid's "
   "gradient and the pressure probes take the acting pressure under mps.clamp_negative: water does not pull the "
   "wall, and below 0 the extrapolation reaches above the water's surface (-36 to -43 Pa at the static plate's "
   "top; the 3-D study at 0.01 m runs without a correction at 80, 40 and 20 MPa with it, docs/results.md \"The "
-  "wall rows' density term\"); no: the extrapolation as it is (the default before: the studies measured "
-  "before it)"},
+  "wall rows' density term\"); no: the extrapolation as it is (the default "
+  "before; the studies measured before the change ran with it)"},
  {"structure", "max_deflection", SPEC_REAL, "-", 1e-4, 1, "0.1", NULL, SPEC_ELASTIC,
   "a deflection above this fraction of the structure's shorter span stops the coupled run (exit 1): the linear "
   "small-deflection plate and beam have no membrane stiffening (but for a 2-D beam with membrane = yes), so "
