@@ -13,15 +13,21 @@ Per snapshot from T on (default 0.2 s), and their mean:
     pressure reaches 0 (in l0);
   - P/hydro: the fit against rho g (h - y) at y = h/4, h/2 and 3h/4.
 
-With --walls, over the same snapshots (particles matched by model index to the first
-snapshot, the model state):
-  - per lattice layer of the fluid, its mean vertical displacement (l0);
-  - per wall (the floor, the sides in x and z), how far the fluid's first lattice layer beside
-    it has moved away from it (l0; < 0: towards it);
-  - at the wall of largest x, the pressure of its first two particle layers (w1 at l0/2 behind
-    the fluid's face, w2 at 3 l0/2) and of the fluid's first two layers before it (f1, f2),
-    against rho g (h - y), per lattice height and their mean below 0.8 h, the middle 60 % of
-    the width.
+With --walls, over the same snapshots:
+  - per lattice layer of the fluid, its mean vertical displacement (l0), the particles matched
+    by model index to the first snapshot, the model state (a Lagrangian mean: the particles
+    of a static column wander by about l0 in a second, so a layer's particles mix with its
+    neighbours' and only their mean displacement is read here);
+  - per wall (the floor, the sides in x and z), how far the fluid's first layer beside it
+    stands off it (l0; < 0: towards it): per snapshot, the mean distance from the wall's face
+    of the fluid particles now within l0 of it, less l0/2;
+  - at the wall of largest x (the elastic plate of the static cases), the pressure of its
+    first two particle layers (w1 at l0/2 behind the fluid's face, w2 at 3 l0/2; wall
+    particles do not wander) and of the fluid's first two layers before it (f1: the fluid
+    particles now within l0 of the face, f2: between l0 and 2 l0; selected per snapshot by
+    where they are, not where they started), against rho g (h - y): per lattice height (a
+    band l0 high, each pressure reduced to the band's centre by rho g), and the mean of those
+    below 0.8 h; the middle 60 % of the width.
 
 Needs h5py and numpy (Debian: python3-h5py).
 """
@@ -103,7 +109,7 @@ def signed(v):
 
 def walls(X0, ty, every, dim, l0, h, rg):
     """--walls: X0, ty of the first snapshot; every: (positions, pressures) of the snapshots
-    from T on."""
+    from T on, in model order."""
     if not every:
         return
     D = np.mean([x for x, _ in every], axis=0) - X0
@@ -113,26 +119,47 @@ def walls(X0, ty, every, dim, l0, h, rg):
     layer = np.rint((xf[:, 1] - xf[:, 1].min()) / l0).astype(int)
     print('# vertical displacement per fluid layer (l0), bottom first:')
     print(' '.join(signed(D[fl][layer == k, 1].mean() / l0) for k in range(layer.max() + 1)))
-    axes = [(0, 'x'), (2, 'z')] if dim == 3 else [(0, 'x')]
-    out = ['floor ' + signed(D[fl][layer == 0, 1].mean() / l0)]
-    for ax, nm in axes:
-        c = xf[:, ax]
-        for side, sel, sgn in (('low', np.abs(c - c.min()) < 0.1 * l0, 1), ('high', np.abs(c - c.max()) < 0.1 * l0, -1)):
-            out.append('%s %s %s' % (nm, side, signed(sgn * D[fl][sel, ax].mean() / l0)))
-    print('# the fluid\'s first layer beside each wall, moved away from it (l0): ' + ', '.join(out))
+    # each wall's face (the fluid's initial extent + l0/2) and the fluid's stand-off from it
+    faces = [('floor', 1, xf[:, 1].min() - l0 / 2, 1)]
+    for ax, nm in ([(0, 'x'), (2, 'z')] if dim == 3 else [(0, 'x')]):
+        faces += [(nm + ' low', ax, xf[:, ax].min() - l0 / 2, 1), (nm + ' high', ax, xf[:, ax].max() + l0 / 2, -1)]
+    out = []
+    for nm, ax, face, sgn in faces:
+        off = []
+        for x, _ in every:
+            d = sgn * (x[fl, ax] - face)  # distance into the fluid
+            near = (d > -0.5 * l0) & (d < l0)
+            off.append(d[near].mean() / l0 - 0.5 if near.any() else np.nan)
+        out.append('%s %s' % (nm, signed(np.nanmean(off))))
+    print('# the fluid\'s first layer beside each wall, its stand-off less l0/2 (l0): ' + ', '.join(out))
     face = xf[:, 0].max() + l0 / 2
-    zmid = np.abs(X0[:, 2] - xf[:, 2].mean()) < 0.6 * (xf[:, 2].max() - xf[:, 2].min()) / 2 + 0.1 * l0 \
-        if dim == 3 else np.ones(len(ty), bool)
+    zc, zhalf = xf[:, 2].mean(), 0.6 * (xf[:, 2].max() - xf[:, 2].min()) / 2 + 0.1 * l0
+    zmid = np.abs(X0[:, 2] - zc) < zhalf if dim == 3 else np.ones(len(ty), bool)
     heights = np.unique(np.round(xf[:, 1], 9))
     heights = heights[heights < h - l0]
     print('# pressure / rho g (h - y) at the x-high wall: mean below 0.8 h; heights ' +
           ' '.join('%.3g' % y for y in heights))
-    for nm, xc, kind in (('w2', face + 1.5 * l0, ty == 1), ('w1', face + 0.5 * l0, ty == 1),
-                         ('f1', face - 0.5 * l0, fl), ('f2', face - 1.5 * l0, fl)):
-        m = kind & zmid & (np.abs(X0[:, 0] - xc) < 0.1 * l0)
-        r = [P[m & (np.abs(X0[:, 1] - y) < 0.1 * l0)].mean() / (rg * (h - y)) for y in heights]
-        low = np.mean([v for v, y in zip(r, heights) if y < 0.8 * h])
+
+    def row(nm, vals):
+        r = [v / (rg * (h - y)) for v, y in zip(vals, heights)]
+        low = np.nanmean([v for v, y in zip(r, heights) if y < 0.8 * h])
         print('%s %.3f: %s' % (nm, low, ' '.join('%.3f' % v for v in r)))
+
+    for nm, xc in (('w2', face + 1.5 * l0), ('w1', face + 0.5 * l0)):  # walls: by model index
+        m = (ty == 1) & zmid & (np.abs(X0[:, 0] - xc) < 0.1 * l0)
+        row(nm, [P[m & (np.abs(X0[:, 1] - y) < 0.1 * l0)].mean() for y in heights])
+    for nm, a in (('f1', 0.0), ('f2', 1.0)):  # fluid: by where each particle is in each snapshot
+        acc = [[] for _ in heights]
+        for x, p in every:
+            xs, ps = x[fl], p[fl]
+            d = face - xs[:, 0]
+            m = (d > a * l0) & (d <= (a + 1) * l0)
+            if dim == 3:
+                m &= np.abs(xs[:, 2] - zc) < zhalf
+            for k, y in enumerate(heights):
+                b = m & (np.abs(xs[:, 1] - y) <= 0.5 * l0)
+                acc[k].extend(ps[b] + rg * (xs[b, 1] - y))
+        row(nm, [np.mean(v) if v else np.nan for v in acc])
 
 
 if __name__ == '__main__':

@@ -459,13 +459,16 @@ import os, sys, h5py, numpy
 l0, rho, g = 0.005, 998.0, 9.81
 i, j = numpy.meshgrid(numpy.arange(20), numpy.arange(30))
 x0 = numpy.zeros((600, 3)); x0[:, 0] = (i.ravel() + 0.5) * l0; x0[:, 1] = (j.ravel() + 0.5) * l0
-for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98)):
+for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98), ("cp_mixed", 1.0)):
     os.makedirs(sys.argv[1] + "/" + name + "/snap")
     open(sys.argv[1] + "/" + name + "/spec.txt", "w").write("[fluid]\ndensity = 998\ngravity = 9.81\n")
     for k, t in enumerate((0.0, 0.5)):
         x = x0.copy(); s = f if k else 1.0; x[:, 1] *= s
         if k and f < 1:  # the side columns leave their walls: x low by 0.03 l0, x high by 0.05 l0
             x[x0[:, 0] < l0, 0] += 0.03 * l0; x[x0[:, 0] > 19 * l0, 0] -= 0.05 * l0
+        if k and name == "cp_mixed":  # the two columns at the x-high wall trade places
+            c19, c18 = x0[:, 0] > 19 * l0, (x0[:, 0] > 18 * l0) & (x0[:, 0] < 19 * l0)
+            x[c19, 0], x[c18, 0] = x0[c18, 0], x0[c19, 0]
         # two wall layers beyond the x-high face (at 20 l0): w1 at hydrostatic, w2 10 % above
         yw = (numpy.arange(30) + 0.5) * l0
         xw = numpy.array([[20.5 * l0, y, 0] for y in yw] + [[21.5 * l0, y, 0] for y in yw])
@@ -473,7 +476,10 @@ for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98)):
         with h5py.File(sys.argv[1] + "/%s/snap/snap_%06d.h5" % (name, k), "w") as h:
             h.attrs["dim"] = numpy.array([2], "i4"); h.attrs["time"] = numpy.array([t])
             h["position"] = numpy.vstack([x, xw]); h["type"] = numpy.r_[numpy.zeros(600, "i4"), numpy.ones(60, "i4")]
-            h["pressure"] = numpy.r_[rho / s * g * (0.15 * s - x[:, 1]), pw]
+            pf = rho / s * g * (0.15 * s - x[:, 1])
+            if name == "cp_mixed":  # the second fluid layer reads 10 % low wherever its particles are
+                pf[(x[:, 0] > 18 * l0) & (x[:, 0] < 19 * l0)] *= 0.9
+            h["pressure"] = numpy.r_[pf, pw]
 PY
 out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" 2>&1)
 echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
@@ -483,14 +489,18 @@ echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
     END { exit !(m == 2 && ok[1] && ok[2]) }' &&
     ok "column_packing.py: a lattice column at hydrostatic reads 0 / 1 / 0 l0; the same mass 2 % shorter 0.02 / 1.0204 / 0.6 l0" ||
     ko "column_packing.py on synthetic columns" "$out"
-# --walls: the layers' displacements (0; -0.02 (k + 1/2) l0), the side columns' moves away from
-# their walls (0; floor -0.01, x low 0.03, x high 0.05 l0) and the wall layers' pressures
-out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" --walls 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" --walls 2>&1)
+# --walls: the layers' displacements (0; -0.02 (k + 1/2) l0), the side columns' stand-off from
+# their walls (0; floor -0.01, x low 0.03, x high 0.05 l0) and the wall layers' pressures; in
+# cp_mixed the two fluid columns at the x-high wall trade places, the second reading 10 % low:
+# the fluid layers are read by where the particles are (f1 1.000, f2 0.900, stand-off 0; by
+# model index they would read 0.900 / 1.000 and +1 l0)
+out=$(for c in cp_rest cp_shrunk cp_mixed; do /usr/bin/python3 scripts/column_packing.py "$TMP/$c" --walls 2>&1; done)
 echo "$out" | awk '/^# vertical displacement/ { getline; m++; l[m] = $1 " " $2 " " $NF }
     /^# the fluid.s first layer/ { sub(/.*\(l0\): /, ""); s[m] = $0 }
-    /^w2 / { w2[m] = $2 } /^w1 / { w1[m] = $2 } /^f1 / { f1[m] = $2 }
-    END { exit !(m == 2 && l[1] == "+0.000 +0.000 +0.000" && l[2] == "-0.010 -0.030 -0.590" &&
+    /^w2 / { w2[m] = $2 } /^w1 / { w1[m] = $2 } /^f1 / { f1[m] = $2 } /^f2 / { f2[m] = $2 }
+    END { exit !(m == 3 && l[1] == "+0.000 +0.000 +0.000" && l[2] == "-0.010 -0.030 -0.590" &&
         s[1] == "floor +0.000, x low +0.000, x high +0.000" && s[2] == "floor -0.010, x low +0.030, x high +0.050" &&
-        w2[1] == "1.100:" && w1[1] == "1.000:" && f1[1] == "1.000:") }' &&
-    ok "column_packing.py --walls: the layers, the side columns leaving their walls and the wall layers' pressures of synthetic columns" ||
+        w2[1] == "1.100:" && w1[1] == "1.000:" && f1[1] == "1.000:" && f2[1] == "1.000:" &&
+        s[3] == "floor +0.000, x low +0.000, x high +0.000" && f1[3] == "1.000:" && f2[3] == "0.900:") }' &&
+    ok "column_packing.py --walls: the layers, the side columns' stand-off, the wall layers' pressures of synthetic columns, the fluid layers by position" ||
     ko "column_packing.py --walls on synthetic columns" "$out"
