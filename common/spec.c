@@ -206,7 +206,7 @@ static const spec_keydef KEYS[] = {
   "the density term (n - n0) / n0 of eq. 8 in the wall particles' PPE rows as in the fluid's (the paper's); no: "
   "the wall rows keep the divergence term only.  A wall particle cannot move, so its density term only pushes the "
   "fluid at its kernel's edge away: beside the static 3-D plate (cases/fsi_static3d.spec) the outer wall "
-  "layer reads 27 % above hydrostatic, the fluid's first layer stands off 0.05-0.09 l0 and reads 5-7 % low, and loads on elastic walls read low with it "
+  "layer reads 27 % above hydrostatic, the fluid's first layer 4 % low, and loads on elastic walls read low with it "
   "(docs/results.md, \"The wall rows' density term\")"},
  {"mps", "clamp_negative", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "use max(P, 0) in the pressure gradient (negative pressures from the PPE pull particles into clumps)"},
