@@ -13,6 +13,11 @@ Per snapshot from T on (default 0.2 s), and their mean:
     pressure reaches 0 (in l0);
   - P/hydro: the fit against rho g (h - y) at y = h/4, h/2 and 3h/4.
 
+And how far a column at rest is from rest: the speed of the interior fluid particles (as
+above, and more than M spacings below the water's initial top and above the floor) and of the
+free-surface ones, over the same snapshots (from their velocity and surface fields), and how
+far the fluid particles are from their starting places at the last snapshot (model order).
+
 With --walls, over the same snapshots:
   - per lattice layer of the fluid, its mean vertical displacement (l0), the particles matched
     by model index to the first snapshot, the model state (a Lagrangian mean: the particles
@@ -75,6 +80,7 @@ def main():
     print('# %s: dim %d, l0 %g m, water top %.4g m' % (a.run, dim, l0, h))
     print('# t s, shrink, G/(rho g), (h - y0)/l0, P/hydro at y = ' + ' '.join('%.3g' % y for y in heights))
     rows, every = [], []  # every: all particles' positions and pressures, for --walls
+    speed, wander = [], None  # interior / surface speeds (m/s); the last snapshot's distances
     for fn in snaps:
         f = h5py.File(fn, 'r')
         t = float(f.attrs['time'][0])
@@ -88,6 +94,13 @@ def main():
         inner = (x[:, 0] > lo[0]) & (x[:, 0] < hi[0])
         if dim == 3:
             inner &= (x[:, 2] > lo[2]) & (x[:, 2] < hi[2])
+        if 'velocity' in f:
+            v = np.linalg.norm(f['velocity'][:][fl], axis=1)
+            deep = inner & (x[:, 1] > lo[1]) & (x[:, 1] < h - a.margin * l0)
+            sf = f['surface'][:][fl] == 1 if 'surface' in f else np.zeros(len(v), bool)
+            speed.append((v[deep], v[sf]))
+        if len(first['type']) == len(fl):
+            wander = np.linalg.norm(x - x0, axis=1)
         m = inner & (x[:, 1] < 0.8 * h)
         b, c = np.polyfit(x[m, 1], P[m], 1)  # P = b y + c = G (y0 - y)
         G, y0 = -b, -c / b
@@ -99,6 +112,15 @@ def main():
         m = np.mean(np.array(rows), axis=0)
         print('mean: shrink %.4f  G/(rho g) %.4f  (h - y0)/l0 %.3f  P/hydro ' % tuple(m[1:4]) +
               ' '.join('%.4f' % v for v in m[4:]))
+    if speed:
+        vi = np.concatenate([d for d, _ in speed])
+        vs = np.concatenate([q for _, q in speed])
+        print('# at rest: interior speed rms %.1f mm/s (median %.1f), free-surface particles %s; sqrt(g l0) %.0f mm/s'
+              % (1e3 * np.sqrt(np.mean(vi ** 2)), 1e3 * np.median(vi),
+                 '%.1f mm/s' % (1e3 * np.sqrt(np.mean(vs ** 2))) if len(vs) else 'none', 1e3 * np.sqrt(g * l0)))
+    if wander is not None:
+        print('# the fluid particles\' distance from where they started, last snapshot: median %.2f l0, 90 %% %.2f l0'
+              % (np.median(wander) / l0, np.percentile(wander, 90) / l0))
     if a.walls:
         walls(first['position'][:], first['type'][:], every, dim, l0, h, rho * g)
 

@@ -480,6 +480,10 @@ for name, f in (("cp_rest", 1.0), ("cp_shrunk", 0.98), ("cp_mixed", 1.0)):
             if name == "cp_mixed":  # the second fluid layer reads 10 % low wherever its particles are
                 pf[(x[:, 0] > 18 * l0) & (x[:, 0] < 19 * l0)] *= 0.9
             h["pressure"] = numpy.r_[pf, pw]
+            if name == "cp_mixed":  # fluid at 10 mm/s, its top row flagged free surface at 20 mm/s
+                top = x0[:, 1] > 29 * l0
+                v = numpy.zeros((660, 3)); v[:600, 0] = numpy.where(top, 0.02, 0.01)
+                h["velocity"] = v; h["surface"] = numpy.r_[top.astype("i1"), numpy.zeros(60, "i1")]
 PY
 out=$(/usr/bin/python3 scripts/column_packing.py "$TMP/cp_rest" 2>&1; /usr/bin/python3 scripts/column_packing.py "$TMP/cp_shrunk" 2>&1)
 echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
@@ -493,14 +497,17 @@ echo "$out" | awk 'function near(a, b) { return a - b < 2e-4 && b - a < 2e-4 }
 # their walls (0; floor -0.01, x low 0.03, x high 0.05 l0) and the wall layers' pressures; in
 # cp_mixed the two fluid columns at the x-high wall trade places, the second reading 10 % low:
 # the fluid layers are read by where the particles are (f1 1.000, f2 0.900, stand-off 0; by
-# model index they would read 0.900 / 1.000 and +1 l0)
+# model index they would read 0.900 / 1.000 and +1 l0); its fluid moves at 10 mm/s, the surface
+# at 20 mm/s
 out=$(for c in cp_rest cp_shrunk cp_mixed; do /usr/bin/python3 scripts/column_packing.py "$TMP/$c" --walls 2>&1; done)
 echo "$out" | awk '/^# vertical displacement/ { getline; m++; l[m] = $1 " " $2 " " $NF }
     /^# the fluid.s first layer/ { sub(/.*\(l0\): /, ""); s[m] = $0 }
     /^w2 / { w2[m] = $2 } /^w1 / { w1[m] = $2 } /^f1 / { f1[m] = $2 } /^f2 / { f2[m] = $2 }
+    /^# at rest: / { v = $7 " " $10 " " $13; sub(/\),/, "", v) }
     END { exit !(m == 3 && l[1] == "+0.000 +0.000 +0.000" && l[2] == "-0.010 -0.030 -0.590" &&
         s[1] == "floor +0.000, x low +0.000, x high +0.000" && s[2] == "floor -0.010, x low +0.030, x high +0.050" &&
         w2[1] == "1.100:" && w1[1] == "1.000:" && f1[1] == "1.000:" && f2[1] == "1.000:" &&
-        s[3] == "floor +0.000, x low +0.000, x high +0.000" && f1[3] == "1.000:" && f2[3] == "0.900:") }' &&
-    ok "column_packing.py --walls: the layers, the side columns' stand-off, the wall layers' pressures of synthetic columns, the fluid layers by position" ||
+        s[3] == "floor +0.000, x low +0.000, x high +0.000" && f1[3] == "1.000:" && f2[3] == "0.900:" &&
+        v == "10.0 10.0 20.0") }' &&
+    ok "column_packing.py --walls: the layers, the side columns' stand-off, the wall layers' pressures of synthetic columns, the fluid layers by position, the speeds at rest" ||
     ko "column_packing.py --walls on synthetic columns" "$out"
