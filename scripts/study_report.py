@@ -2,9 +2,9 @@
 """study_report.py - the report of a study (pipelines/study.mk) as Markdown on stdout.
 
 Usage: study_report.py STUDY_DIR PERIOD CASE...
-Reads, per case, STUDY_DIR/CASE/run/summary.txt, run/spec.txt, cycles.txt (scripts/cycle_stats.py)
-and the plots in STUDY_DIR/plots.  Per case: the run's cost and counters, the pressure peaks per
-roll cycle at P, the deflection amplitudes at A-F, the wave height range at W; then the paper's
+Reads, per case, STUDY_DIR/CASE/run/summary.txt, run/spec.txt, cycles.txt (scripts/cycle_stats.py),
+probes.csv and the plots in STUDY_DIR/plots.  Per case: the run's cost and counters, the pressure
+peaks per roll cycle at P (the largest sample and the largest 10 ms mean), the deflection amplitudes at A-F, the wave height range at W; then the paper's
 findings (docs/method.md section 4) checked one by one on the numbers, over the cycles after the
 first (the start ramp).  Exit 2 on bad usage."""
 import math
@@ -54,6 +54,35 @@ def running_mean(v, k):
         c.append(c[-1] + x)
     h, n = k // 2, len(v)
     return [(c[min(n, i + h + 1)] - c[max(0, i - h)]) / (min(n, i + h + 1) - max(0, i - h)) for i in range(n)]
+
+
+def window_peaks(csv_path, period, window=0.01):
+    """Per whole roll cycle (1, 2, ...), the largest `window`-wide centred running mean of P from a
+    case's probes.csv, Pa: the trapezoidal mean of scripts/pressure_noise.py ("win"; an
+    alternation from sample to sample cancels in it, a single sample counts 1/(2 h)), over the
+    samples whose window lies inside the record.  The impact pressure single samples do not move
+    (docs/results.md, "The pressure an engineer reads").  None without the column."""
+    if not os.path.exists(csv_path):
+        return None
+    lines = [l.strip().split(",") for l in open(csv_path) if l.strip()]
+    head = lines[0]
+    if "P_Pa" not in head or len(lines) < 20:
+        return None
+    kt, kp = head.index("time_s"), head.index("P_Pa")
+    t = [float(r[kt]) for r in lines[1:]]
+    v = [float(r[kp]) for r in lines[1:]]
+    dt = sorted(b - a for a, b in zip(t, t[1:]))[(len(t) - 1) // 2]
+    h = max(1, int(round(window / (2 * dt))))
+    c = [0.0]
+    for x in v:
+        c.append(c[-1] + x)
+    peaks = {}
+    for i in range(h, len(v) - h):
+        m = (c[i + h + 1] - c[i - h] - 0.5 * (v[i - h] + v[i + h])) / (2 * h)
+        k = int((t[i] + 1e-9) / period) + 1
+        if k * period <= t[-1] + 1e-9:
+            peaks[k] = max(peaks.get(k, m), m)
+    return [peaks[k] for k in sorted(peaks)]
 
 
 def vibration_decay(csv_path, period, probe="B", window=0.06):
@@ -128,6 +157,11 @@ def main(argv):
             s.get("particle_steps_per_s", "?"), s.get("ppe_iter_mean", "?"), s.get("wall_corrections", "?"),
             s.get("steps_redone", "?"), s.get("steps_over_accept", "?"), s.get("escaped", "?"), wm))
         names, rows = cycles(os.path.join(sdir, c, "cycles.txt"))
+        wp = window_peaks(os.path.join(sdir, c, "probes.csv"), period)
+        if wp and "P Pmax Pa" in names and len(wp) >= len(rows):
+            k = names.index("P Pmax Pa") + 1
+            names = names[:k] + ["P 10 ms peak Pa"] + names[k:]
+            rows = [r[:k + 1] + [wp[j]] + r[k + 1:] for j, r in enumerate(rows)]
         info[c] = (dim, E, names, rows)
     print()
     for c, t, why in stopped:
@@ -167,7 +201,9 @@ def main(argv):
     for f in walls:
         print("![%s](plots/%s)\n" % (f[5:-4].replace("_", " "), f))
     print("## The paper's findings, on these numbers\n")
-    print("Over the cycles after the first (the start ramp); a finding needs the cases it compares.\n")
+    print("Over the cycles after the first (the start ramp); a finding needs the cases it compares.  Pressure "
+          "peaks are the cycles' largest 10 ms means (single samples stand 1.2-8 times above them; their "
+          "means in brackets).\n")
 
     def mean_after_first(c, label):
         dim, E, names, rows = info[c]
@@ -182,18 +218,26 @@ def main(argv):
         if not group:
             continue
         byE = sorted(group, key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
-        peaks = [(c, mean_after_first(c, "P Pmax Pa")) for c in byE]
+        def peak(c):  # (the 10 ms peaks' mean or None, the samples' mean)
+            return mean_after_first(c, "P 10 ms peak Pa"), mean_after_first(c, "P Pmax Pa")
+
+        def said(c):
+            w, r = peak(c)
+            return "%s %.0f Pa" % (c, w if w is not None else r) + (" (%.0f)" % r if w is not None else " (samples)")
+
+        peaks = [(c, peak(c)[0] if peak(c)[0] is not None else peak(c)[1]) for c in byE]
         peaks = [(c, p) for c, p in peaks if p is not None]
         if len(peaks) >= 2:
             falls = all(peaks[i + 1][1] <= peaks[i][1] for i in range(len(peaks) - 1))
             print("- %s-D: the pressure peaks at P fall as E falls (paper%s: yes): %s (%s)" % (
-                dim, "" if dim == "3" else ", in 3-D", "yes" if falls else "no", ", ".join("%s %.0f Pa" % cp for cp in peaks)))
+                dim, "" if dim == "3" else ", in 3-D", "yes" if falls else "no", ", ".join(said(c) for c, _ in peaks)))
         for c in group if dim == "3" else []: # the paper's 3-D finding
             if info[c][1] and abs(float(info[c][1]) - 20e6) < 1:
-                p = mean_after_first(c, "P Pmax Pa")
+                w, r = peak(c)
+                p = w if w is not None else r
                 if p is not None:
-                    print("- %s-D, E = 20 MPa: peaks at P below 2000 Pa (paper: yes): %s (mean peak %.0f Pa)" % (
-                        dim, "yes" if p < 2000 else "no", p))
+                    print("- %s-D, E = 20 MPa: peaks at P below 2000 Pa (paper: yes): %s (mean peak %s)" % (
+                        dim, "yes" if p < 2000 else "no", said(c).split(" ", 1)[1]))
         waves = [(c, mean_after_first(c, "W range m")) for c in byE]
         waves = [(c, w) for c, w in waves if w is not None]
         if len(waves) >= 2:

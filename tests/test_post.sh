@@ -450,6 +450,25 @@ echo "$out" | awk '$1 == "vd_decay" { a = ($2 == 3 && $3 == 3) } $1 == "vd_stead
     ok "study_report.py: a ringing that decays after each impact reads so at all three; a steady one at none" ||
     ko "study_report.py vibration decay on synthetic records" "$out"
 
+# ---- study_report.py's pressure peaks: 1 kPa with a single 10 kPa sample in each of two whole
+# periods (1 ms samples) reads 11,000 Pa as a sample and 2,000 Pa as a 10 ms mean (the sample
+# counts 1/10 in it), as scripts/pressure_noise.py's "win"
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys
+T = 1.6312
+with open(sys.argv[1] + "/wp.csv", "w") as f:
+    f.write("time_s,P_Pa\n")
+    for k in range(int(2 * T / 0.001) + 10):
+        t = k * 0.001
+        f.write("%.4f,%.6g\n" % (t, 1000 + (10000 if abs(t % T - 0.8) < 0.0005 else 0)))
+PY
+out=$(cd scripts && /usr/bin/python3 -c "
+import study_report as s, sys
+print(' '.join('%.1f' % p for p in s.window_peaks(sys.argv[1] + '/wp.csv', 1.6312)))" "$TMP" 2>&1)
+[ "$out" = "2000.0 2000.0" ] &&
+    ok "study_report.py: a single 10 kPa sample on 1 kPa reads 2,000 Pa as the cycle's 10 ms peak" ||
+    ko "study_report.py 10 ms peaks on a synthetic record" "$out"
+
 # ---- scripts/column_packing.py on synthetic 2-D columns (20 x 30 at l0 = 5 mm, h = 0.15 m):
 # the lattice under rho g (h - y) reads shrink 0, G / (rho g) 1, P = 0 at the top, P/hydro 1;
 # the same mass 2 % shorter (y * 0.98, rho / 0.98) reads shrink 0.02, G 1.0204, 0.6 l0 and
