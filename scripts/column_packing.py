@@ -71,7 +71,8 @@ def main():
     rho, g = float(keys['fluid.density']), float(keys['fluid.gravity'])
     first = h5py.File(snaps[0], 'r')
     dim = int(first.attrs['dim'][0])
-    x0 = first['position'][:][first['type'][:] == 0]
+    fl0 = first['type'][:] == 0
+    x0 = first['position'][:][fl0]
     l0 = float(np.min(np.diff(np.unique(np.round(x0[:, 0], 9)))))
     h = x0[:, 1].max() + l0 / 2
     ymean0 = x0[:, 1].mean()
@@ -99,8 +100,7 @@ def main():
             deep = inner & (x[:, 1] > lo[1]) & (x[:, 1] < h - a.margin * l0)
             sf = f['surface'][:][fl] == 1 if 'surface' in f else np.zeros(len(v), bool)
             speed.append((v[deep], v[sf]))
-        if len(first['type']) == len(fl):
-            wander = np.linalg.norm(x - x0, axis=1)
+        wander = np.linalg.norm(xa[fl0] - x0, axis=1)  # the first snapshot's fluid, by model index
         m = inner & (x[:, 1] < 0.8 * h)
         b, c = np.polyfit(x[m, 1], P[m], 1)  # P = b y + c = G (y0 - y)
         G, y0 = -b, -c / b

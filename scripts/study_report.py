@@ -56,21 +56,28 @@ def running_mean(v, k):
     return [(c[min(n, i + h + 1)] - c[max(0, i - h)]) / (min(n, i + h + 1) - max(0, i - h)) for i in range(n)]
 
 
+def probe_columns(csv_path, *names):
+    """From a case's probes.csv: the times and the named columns as lists of floats, or None
+    without the file, a column, or 20 samples."""
+    if not os.path.exists(csv_path):
+        return None
+    lines = [l.strip().split(",") for l in open(csv_path) if l.strip()]
+    head = lines[0]
+    if any(n not in head for n in ("time_s",) + names) or len(lines) < 20:
+        return None
+    return [[float(r[head.index(n)]) for r in lines[1:]] for n in ("time_s",) + names]
+
+
 def window_peaks(csv_path, period, window=0.01):
     """Per whole roll cycle (1, 2, ...), the largest `window`-wide centred running mean of P from a
     case's probes.csv, Pa: the trapezoidal mean of scripts/pressure_noise.py ("win"; an
     alternation from sample to sample cancels in it, a single sample counts 1/(2 h)), over the
     samples whose window lies inside the record.  The impact pressure single samples do not move
     (docs/results.md, "The pressure an engineer reads").  None without the column."""
-    if not os.path.exists(csv_path):
+    cols = probe_columns(csv_path, "P_Pa")
+    if cols is None:
         return None
-    lines = [l.strip().split(",") for l in open(csv_path) if l.strip()]
-    head = lines[0]
-    if "P_Pa" not in head or len(lines) < 20:
-        return None
-    kt, kp = head.index("time_s"), head.index("P_Pa")
-    t = [float(r[kt]) for r in lines[1:]]
-    v = [float(r[kp]) for r in lines[1:]]
+    t, v = cols
     dt = sorted(b - a for a, b in zip(t, t[1:]))[(len(t) - 1) // 2]
     h = max(1, int(round(window / (2 * dt))))
     c = [0.0]
@@ -92,17 +99,13 @@ def vibration_decay(csv_path, period, probe="B", window=0.06):
     `probe` about its `window`-wide centred running mean (the vibration, without the slow load)
     over the 50 ms from that peak (a1) and the 100 ms after those (a2), mm.  Returns
     [(cycle, t_peak, a1, a2)], or None without the columns."""
-    if not os.path.exists(csv_path):
+    cols = probe_columns(csv_path, "P_Pa", probe + "_m")
+    if cols is None:
         return None
-    lines = [l.strip().split(",") for l in open(csv_path) if l.strip()]
-    head = lines[0]
-    if "P_Pa" not in head or probe + "_m" not in head or len(lines) < 20:
-        return None
-    kt, kp, kw = head.index("time_s"), head.index("P_Pa"), head.index(probe + "_m")
-    t = [float(r[kt]) for r in lines[1:]]
+    t, p, wm = cols
     dt = (t[-1] - t[0]) / (len(t) - 1)
-    P = running_mean([float(r[kp]) for r in lines[1:]], max(1, int(round(0.01 / dt))))
-    w = [1e3 * float(r[kw]) for r in lines[1:]]
+    P = running_mean(p, max(1, int(round(0.01 / dt))))
+    w = [1e3 * x for x in wm]
     slow = running_mean(w, max(1, int(round(window / dt))))
     res = [a - b for a, b in zip(w, slow)]
     top = max(P) if P else 0
@@ -218,26 +221,26 @@ def main(argv):
         if not group:
             continue
         byE = sorted(group, key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
-        def peak(c):  # (the 10 ms peaks' mean or None, the samples' mean)
-            return mean_after_first(c, "P 10 ms peak Pa"), mean_after_first(c, "P Pmax Pa")
+        def peak(c):
+            """the mean peak at P after the first cycle, Pa (the 10 ms means, or the samples' when
+            the case has no probes.csv), and how it reads, or (None, None)"""
+            w, r = mean_after_first(c, "P 10 ms peak Pa"), mean_after_first(c, "P Pmax Pa")
+            if w is not None:
+                return w, "%.0f Pa (%.0f)" % (w, r)
+            return (r, "%.0f Pa (samples)" % r) if r is not None else (None, None)
 
-        def said(c):
-            w, r = peak(c)
-            return "%s %.0f Pa" % (c, w if w is not None else r) + (" (%.0f)" % r if w is not None else " (samples)")
-
-        peaks = [(c, peak(c)[0] if peak(c)[0] is not None else peak(c)[1]) for c in byE]
-        peaks = [(c, p) for c, p in peaks if p is not None]
+        peaks = [(c,) + peak(c) for c in byE]
+        peaks = [pk for pk in peaks if pk[1] is not None]
         if len(peaks) >= 2:
             falls = all(peaks[i + 1][1] <= peaks[i][1] for i in range(len(peaks) - 1))
             print("- %s-D: the pressure peaks at P fall as E falls (paper%s: yes): %s (%s)" % (
-                dim, "" if dim == "3" else ", in 3-D", "yes" if falls else "no", ", ".join(said(c) for c, _ in peaks)))
+                dim, "" if dim == "3" else ", in 3-D", "yes" if falls else "no", ", ".join("%s %s" % (c, txt) for c, _, txt in peaks)))
         for c in group if dim == "3" else []: # the paper's 3-D finding
             if info[c][1] and abs(float(info[c][1]) - 20e6) < 1:
-                w, r = peak(c)
-                p = w if w is not None else r
+                p, txt = peak(c)
                 if p is not None:
                     print("- %s-D, E = 20 MPa: peaks at P below 2000 Pa (paper: yes): %s (mean peak %s)" % (
-                        dim, "yes" if p < 2000 else "no", said(c).split(" ", 1)[1]))
+                        dim, "yes" if p < 2000 else "no", txt))
         waves = [(c, mean_after_first(c, "W range m")) for c in byE]
         waves = [(c, w) for c, w in waves if w is not None]
         if len(waves) >= 2:
