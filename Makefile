@@ -1,6 +1,6 @@
 # mpsfem - top-level build.  `make` builds bin/mpsfem-{pre,solver,post}; `make test` runs the
 # test suite (unit tests also under ASan/UBSan); `make study` runs the paper's study and
-# `make demo` the same pipeline in about 3 minutes (pipelines/study.mk);
+# `make demo` the same pipeline in about a minute (pipelines/study.mk);
 # `make bench` measures speed; `make verify` runs the fluid verification cases.
 # GNU Make only.  Dependencies come from Debian 12 (`make deps` installs what is missing).
 
@@ -88,12 +88,12 @@ test:
 	@$(MAKE) --no-print-directory NODEPS=1 sanitize
 	@sh tests/run.sh
 
-# the study pipeline (pipelines/study.mk) scaled to about 3 minutes on 2 cores: the 2-D tank,
-# rigid and with E = 20 MPa walls (beams with membrane tension), at l0 = 0.008 m over two roll
-# periods, two runs at once
+# the study pipeline (pipelines/study.mk) scaled to about a minute on 2 cores: the 2-D tank,
+# rigid and with E = 20 MPa walls (beams with membrane tension), at l0 = 0.006 m over three roll
+# periods (the ramp's two and the first impact cycle), the large-step scheme, two runs at once
 DEMO_CASES ?= tank2d_rigid tank2d_e20
 demo: all
-	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.008 END=3.3 THREADS=1
+	@$(MAKE) --no-print-directory -j2 study STUDY=demo STUDY_CASES="$(DEMO_CASES)" SPACING_2D=0.006 END=4.9 THREADS=1
 
 bench: all
 	@sh scripts/bench.sh

@@ -2,9 +2,10 @@
 # to files, pre -> solver -> post -> plots -> report, in runs/$(STUDY)/<case>/ (included by the
 # top-level Makefile).
 #
-#   make study                     the paper's study at its production values (days at today's speed)
+#   make study                     the paper's study at its production values, the large-step scheme
+#                                  (the 3-D cases at l0 = 0.007 m over 10 s: about 4.5 h on 2 cores)
 #   make -j2 study THREADS=1       two runs side by side, one thread each
-#   make demo                      the same pipeline scaled to about 3 minutes on 2 cores
+#   make demo                      the same pipeline scaled to about a minute on 2 cores
 #
 # Type the same command again after Ctrl-C, a kill or a reboot: every unfinished run resumes
 # from its newest checkpoint (mpsfem-solver --resume), finished stages are skipped, a failed
@@ -24,11 +25,13 @@
 #   STUDY_ROOT   folder of the studies                                 (runs)
 #   CASES_DIR    folder of the case specs                              (cases)
 #   PERIOD       roll period for the per-cycle statistics, s           (1.6312, the cases' motion)
-#   SCHEME       shipped: the cases as shipped (the paper's dt = 1e-4 s); large: the large-step
-#                scheme (docs/method.md 1.6: mps.gamma_time, shifting, collision_distance_wall (in
-#                3-D for every fluid particle), surface_dense, in 3-D the 3.1 l0 Laplacian;
-#                the adaptive step, dt_max 0.21 l0 s/m up to max(2e-3 s, 0.2 l0 s/m), 1e-3 s
-#                with elastic walls), about ten times faster  (shipped)
+#   SCHEME       large: the large-step scheme (docs/method.md 1.6: mps.gamma_time, shifting,
+#                collision_distance_wall (in 3-D for every fluid particle), surface_dense, in 3-D
+#                the 3.1 l0 Laplacian; the adaptive step, dt_max 0.21 l0 s/m up to max(2e-3 s,
+#                0.2 l0 s/m), 1e-3 s with elastic walls), about ten times faster than the paper's
+#                step; shipped: the cases as shipped, the paper's scheme at its fixed dt = 1e-4 s
+#                (the reference the large-step scheme is measured against; days for the 3-D
+#                study)                                                 (large)
 #   PRE_SET      more preprocessor flags for every case, after the scheme's, e.g.    (none)
 #                "--set mps.re_laplacian=4.0" (the large-step scheme with the paper's 3-D
 #                Laplacian radius); changing it rebuilds the models
@@ -51,11 +54,16 @@ STUDY_ROOT   ?= runs
 CASES_DIR    ?= cases
 PERIOD       ?= 1.6312
 PLOTS        ?= png
-SCHEME       ?= shipped
+SCHEME       ?= large
 PRE_SET      ?=
 VTK_FROM     ?=
 VTK_TO       ?=
 VTK_EVERY    ?=
+ifneq ($(filter study study-report demo,$(MAKECMDGOALS)),)
+ifneq ($(filter-out large shipped,$(SCHEME))$(words $(SCHEME)),1)
+$(error SCHEME = '$(SCHEME)': expected large (the large-step scheme) or shipped (the cases as shipped, dt = 1e-4 s))
+endif
+endif
 
 STUDY_DIR  = $(STUDY_ROOT)/$(STUDY)
 study_spacing = $(if $(findstring 3d,$(1)),$(SPACING_3D),$(SPACING_2D))

@@ -124,7 +124,7 @@ def main(argv):
              "for errors of the size the two schemes differ by at the paper's step, docs/results.md \"Large steps\") "
              "and, with `mps.surface_dense`, holds the rigid 2-D tank at every spacing and start of the full sweep "
              "(0.01-0.004 m, with and without the ramp: no correction, docs/results.md) and the rigid 3-D tank at "
-             "0.01 m; it is what `make study SCHEME=large` runs.  It does not replace the cases' keys: a scheme "
+             "0.01 m; it is what `make study` runs by default (`SCHEME=shipped` for the paper's step).  It does not replace the cases' keys: a scheme "
              "change moves every validated number of the shipped cases (docs/results.md), and the elastic walls "
              "need its 1e-3 s cap.\n")
 

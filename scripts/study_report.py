@@ -6,7 +6,9 @@ Reads, per case, STUDY_DIR/CASE/run/summary.txt, run/spec.txt, cycles.txt (scrip
 probes.csv and the plots in STUDY_DIR/plots.  Per case: the run's cost and counters, the pressure
 peaks per roll cycle at P (the largest sample and the largest 10 ms mean), the deflection amplitudes at A-F, the wave height range at W; then the paper's
 findings (docs/method.md section 4) checked one by one on the numbers, over the cycles after the
-first (the start ramp).  Exit 2 on bad usage."""
+first (the start ramp); last, per dimension, the peaks at P against the averaging window (1-50 ms)
+and whether they fall with E at each.  Exit 2 on bad usage."""
+import bisect
 import math
 import os
 import sys
@@ -92,6 +94,39 @@ def window_peaks(csv_path, period, window=0.01):
     return [peaks[k] for k in sorted(peaks)]
 
 
+def window_sweep(csv_path, period, windows=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05)):
+    """Per averaging window w (s): per whole roll cycle, the largest mean of P over [t - w/2,
+    t + w/2] (time-weighted: the trapezoidal integral of the samples, interpolated at the window's
+    ends, over w; the centres t are the samples whose window lies inside the record), Pa.  A
+    dict {w: [cycle 1, cycle 2, ...]}, or None without the column.  Unlike window_peaks it does
+    not assume evenly spaced samples, so windows shorter than a few samples still mean time."""
+    cols = probe_columns(csv_path, "P_Pa")
+    if cols is None:
+        return None
+    t, v = cols
+    I = [0.0]
+    for i in range(1, len(t)):
+        I.append(I[-1] + 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]))
+
+    def integral(x):
+        j = min(max(bisect.bisect_right(t, x) - 1, 0), len(t) - 2)
+        f = (x - t[j]) / (t[j + 1] - t[j])
+        return I[j] + (I[j + 1] - I[j]) * f if f <= 1 else I[j + 1]
+
+    out = {}
+    for w in windows:
+        peaks = {}
+        for i in range(len(t)):
+            if t[i] - w / 2 < t[0] or t[i] + w / 2 > t[-1]:
+                continue
+            m = (integral(t[i] + w / 2) - integral(t[i] - w / 2)) / w
+            k = int((t[i] + 1e-9) / period) + 1
+            if k * period <= t[-1] + 1e-9:
+                peaks[k] = max(peaks.get(k, m), m)
+        out[w] = [peaks[k] for k in sorted(peaks)]
+    return out
+
+
 def vibration_decay(csv_path, period, probe="B", window=0.06):
     """The wall's vibration after each impact at P, from a case's probes.csv: per whole roll
     cycle after the first, the time of the largest 10 ms mean of P (cycles whose peak is below a
@@ -137,10 +172,12 @@ def main(argv):
           "files (`<case>/run/summary.txt`, `<case>/cycles.txt`, `<case>/probes.csv`).  ParaView: open "
           "`<case>/vtk/particles.pvd` and `<case>/vtk/structure_<wall>.pvd`.\n" % ", ".join("`%s`" % c for c in cases))
     print("## Runs\n")
-    print("| case | dim | l0 (m) | E (MPa) | t_end (s) | steps | dt (s) | wall (s) | particle-steps/s | "
+    print("Scheme: `large` is the large-step scheme at its adaptive step (docs/method.md 1.6, "
+          "`scripts/large_step.sh`), `shipped` the cases' own keys, the paper's scheme at its fixed step.\n")
+    print("| case | dim | l0 (m) | E (MPa) | scheme | t_end (s) | steps | dt (s) | wall (s) | particle-steps/s | "
           "PPE it (mean) | wall-limit corrections | steps redone / kept above step_accept | escaped | "
           "largest deflection (mm) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     info = {}
     stopped = []
     for c in cases:
@@ -152,11 +189,19 @@ def main(argv):
         Es = "%.0f" % (float(E) / 1e6) if E else "rigid"
         wm = ", ".join("%s %.3g" % (k[len("structure_"):-len("_wmax_m")], 1e3 * float(v))
                        for k, v in s.items() if k.startswith("structure_") and k.endswith("_wmax_m")) or "-"
+        mp = os.path.join(sdir, c, "model.params")
+        scheme = "?"
+        if os.path.exists(mp):
+            with open(mp) as f:
+                words = f.read().split()
+            scheme = next((w[len("scheme="):] for w in words if w.startswith("scheme=")), "?")
+            if any(w.startswith("set=") for w in words):
+                scheme += " + PRE_SET"
         dt = s.get("dt_min_s", "?") if s.get("dt_min_s") == s.get("dt_max_s") else "%s..%s" % (s.get("dt_min_s"), s.get("dt_max_s"))
         if s.get("status") == "failed":
             stopped.append((c, s.get("t_end_s", "?"), s.get("error", "(no message)")))
-        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s | %s |" % (
-            c, dim, l0, Es, s.get("t_end_s", "?"), s.get("steps", "?"), dt, s.get("wall_s", "?"),
+        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s | %s |" % (
+            c, dim, l0, Es, scheme, s.get("t_end_s", "?"), s.get("steps", "?"), dt, s.get("wall_s", "?"),
             s.get("particle_steps_per_s", "?"), s.get("ppe_iter_mean", "?"), s.get("wall_corrections", "?"),
             s.get("steps_redone", "?"), s.get("steps_over_accept", "?"), s.get("escaped", "?"), wm))
         names, rows = cycles(os.path.join(sdir, c, "cycles.txt"))
@@ -265,6 +310,25 @@ def main(argv):
                           c, "yes" if k == len(dec) else "no", k, len(dec),
                           ", ".join("cycle %d %.2f -> %.2f mm" % (cy, a1, a2) for cy, _, a1, a2 in dec)))
     print("\nThe locality of the bulge is read from the plots and the ParaView files; it is not checked here.")
+    # the pressure finding against the measure of a peak: the impact lasts a few ms, the noise
+    # alternates from step to step, so what a peak means depends on the window it is read over
+    sweep = {c: window_sweep(os.path.join(sdir, c, "probes.csv"), period) for c in cases}
+    for dim in ("3", "2"):
+        group = sorted([c for c in cases if info[c][0] == dim and sweep[c] and len(next(iter(sweep[c].values()))) >= 2],
+                       key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
+        if not group:
+            continue
+        print("\n## %s-D: pressure peaks at P against the averaging window\n" % dim)
+        print("Per case the mean, over the cycles after the first, of each cycle's largest mean of P over a window "
+              "of the width given (time-weighted); \"falls\" whether it falls from each case to the next "
+              "softer one.\n")
+        print("| window (ms) | " + " | ".join(group) + (" | falls with E |" if len(group) > 1 else " |"))
+        print("|---|" + "---|" * (len(group) + (1 if len(group) > 1 else 0)))
+        for w in sorted(sweep[group[0]]):
+            m = [sum(sweep[c][w][1:]) / len(sweep[c][w][1:]) for c in group]
+            falls = all(m[i + 1] <= m[i] for i in range(len(m) - 1))
+            print("| %g | " % (w * 1e3) + " | ".join("%.0f" % x for x in m) +
+                  (" | %s |" % ("yes" if falls else "no") if len(group) > 1 else " |"))
     return 0
 
 

@@ -469,6 +469,37 @@ print(' '.join('%.1f' % p for p in s.window_peaks(sys.argv[1] + '/wp.csv', 1.631
     ok "study_report.py: a single 10 kPa sample on 1 kPa reads 2,000 Pa as the cycle's 10 ms peak" ||
     ko "study_report.py 10 ms peaks on a synthetic record" "$out"
 
+# ---- study_report.py's window sweep on unevenly spaced samples: 1 kPa with a 4 kPa pulse (4 ms
+# plateau, 0.25 ms ramps) once in each of three cycles, sampled every 1 ms and every 0.05 ms
+# within 10 ms of the pulse (as the adaptive step samples an impact more densely).  Exact for
+# the piecewise-linear record: 5,000 Pa over 1 and 2 ms, 1000 + 4000 x 4.25 / 5 = 4,400 Pa over
+# 5 ms, 2,700 over 10 ms, 1,850 over 20 ms, 1,340 over 50 ms.  (Shown to fail: a window counted
+# in samples at the median spacing reads 5,000 Pa over 10 ms.)
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys
+T = 1.6312
+def P(t):
+    u = t % T - 0.8
+    if u < 0 or u > 0.0045:
+        return 1000.0
+    return 1000 + 4000 * min(1.0, u / 0.00025, (0.0045 - u) / 0.00025)
+ts = set(round(k * 0.001, 6) for k in range(int(3 * T / 0.001) + 10))
+for c in range(3):
+    ts |= set(round(c * T + 0.79 + k * 0.00005, 7) for k in range(500))
+    ts |= set(round(c * T + 0.8 + d, 7) for d in (0, 0.00025, 0.00425, 0.0045))
+with open(sys.argv[1] + "/ws.csv", "w") as f:
+    f.write("time_s,P_Pa\n")
+    for t in sorted(ts):
+        f.write("%.7f,%.9g\n" % (t, P(t)))
+PY
+out=$(cd scripts && /usr/bin/python3 -c "
+import study_report as s, sys
+w = s.window_sweep(sys.argv[1] + '/ws.csv', 1.6312)
+print(' '.join('%.0f' % (sum(w[k][1:]) / len(w[k][1:])) for k in sorted(w)), len(w[0.01]))" "$TMP" 2>&1)
+[ "$out" = "5000 5000 4400 2700 1850 1340 3" ] &&
+    ok "study_report.py: the window sweep reads a pulse on uneven samples exactly over 1-50 ms windows" ||
+    ko "study_report.py window sweep on a synthetic record" "$out (want 5000 5000 4400 2700 1850 1340 3)"
+
 # ---- scripts/column_packing.py on synthetic 2-D columns (20 x 30 at l0 = 5 mm, h = 0.15 m):
 # the lattice under rho g (h - y) reads shrink 0, G / (rho g) 1, P = 0 at the top, P/hydro 1;
 # the same mass 2 % shorter (y * 0.98, rho / 0.98) reads shrink 0.02, G 1.0204, 0.6 l0 and

@@ -4,8 +4,10 @@
 # killed midway (make and its solver, SIGKILL) and the same command typed again, it finishes with
 # runs, probe CSVs and tables identical to the uninterrupted study; a third call does nothing.
 . tests/lib.sh
-# the study's variables through the environment (pipelines/study.mk takes them with ?=)
-export STUDY=tiny STUDY_CASES="tank2d_rigid tank2d_e20" SPACING_2D=0.02 END=0.1 THREADS=1 CKPT_STEPS=100
+# the study's variables through the environment (pipelines/study.mk takes them with ?=); the
+# pipeline's mechanics on the cases as shipped (SCHEME=shipped: 1,000 fixed steps a case, so the
+# kill below finds the second run between checkpoints), the large-step scheme further down
+export STUDY=tiny STUDY_CASES="tank2d_rigid tank2d_e20" SPACING_2D=0.02 END=0.1 THREADS=1 CKPT_STEPS=100 SCHEME=shipped
 study() { # root
     make --no-print-directory study STUDY_ROOT="$1"
 }
@@ -80,10 +82,20 @@ STUDY=ls STUDY_CASES="tank2d_rigid tank2d_e20" make --no-print-directory study S
     [ "$(spec "$TMP/l/ls/tank2d_e20/run/spec.txt" dt_max)" = 0.001 ] &&
     ok "tiny study, SCHEME=large: the runs have the large-step scheme's settings, the elastic case at dt_max 1e-3 s" ||
     ko "tiny study, SCHEME=large: the runs have the large-step scheme's settings, the elastic case at dt_max 1e-3 s" "$(tail -3 "$TMP/l.log")"
-STUDY=ls STUDY_CASES=tank2d_rigid make --no-print-directory study STUDY_ROOT="$TMP/l" >"$TMP/l2.log" 2>&1 &&
+grep -q "^| tank2d_rigid | 2 | 0.02 | rigid | large | " "$TMP/l/ls/report.md" && grep -q "^| tank2d_e20 | 2 | 0.02 | 20 | large | " "$TMP/l/ls/report.md" &&
+    ok "tiny study: the report names each case's scheme" || ko "tiny study: the report names each case's scheme" "$(grep '^| tank' "$TMP/l/ls/report.md")"
+STUDY=ls STUDY_CASES=tank2d_rigid make --no-print-directory study STUDY_ROOT="$TMP/l" SCHEME=shipped >"$TMP/l2.log" 2>&1 &&
     grep -q "preprocessing tank2d_rigid" "$TMP/l2.log" && [ "$(spec "$TMP/l/ls/tank2d_rigid/run/spec.txt" gamma_time)" = 0 ] &&
     ok "tiny study: SCHEME back to shipped rebuilds the model and reruns" ||
     ko "tiny study: SCHEME back to shipped rebuilds the model and reruns" "$(tail -3 "$TMP/l2.log")"
+# without SCHEME the study runs the large-step scheme
+(unset SCHEME; STUDY=ld STUDY_CASES=tank2d_rigid END=0.01 make --no-print-directory study STUDY_ROOT="$TMP/l" >"$TMP/ld.log" 2>&1) &&
+    [ "$(cat "$TMP/l/ld/tank2d_rigid/model.params")" = "spacing=0.02 scheme=large" ] &&
+    [ "$(spec "$TMP/l/ld/tank2d_rigid/run/spec.txt" gamma_time)" = 0.005 ] && [ "$(spec "$TMP/l/ld/tank2d_rigid/run/spec.txt" adaptive)" = yes ] &&
+    ok "make study without SCHEME: the large-step scheme" || ko "make study without SCHEME: the large-step scheme" "$(tail -3 "$TMP/ld.log")"
+SCHEME=larg make --no-print-directory study STUDY_ROOT="$TMP/l" >"$TMP/lx.log" 2>&1
+[ $? -eq 2 ] && grep -q "SCHEME = 'larg': expected large" "$TMP/lx.log" && [ ! -d "$TMP/l/tiny" ] &&
+    ok "make study SCHEME=larg: refused, naming what it expects" || ko "make study SCHEME=larg: refused" "$(cat "$TMP/lx.log")"
 # PRE_SET: more preprocessor flags reach the model, after the scheme's; changing it rebuilds
 STUDY=ls STUDY_CASES=tank2d_rigid make --no-print-directory study STUDY_ROOT="$TMP/l" SCHEME=large PRE_SET="--set mps.re_laplacian=2.1" \
     >"$TMP/l3.log" 2>&1 && grep -q "preprocessing tank2d_rigid" "$TMP/l3.log" &&
