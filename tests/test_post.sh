@@ -500,6 +500,17 @@ print(' '.join('%.0f' % (sum(w[k][1:]) / len(w[k][1:])) for k in sorted(w)), len
     ok "study_report.py: the window sweep reads a pulse on uneven samples exactly over 1-50 ms windows" ||
     ko "study_report.py window sweep on a synthetic record" "$out (want 5000 5000 4400 2700 1850 1340 3)"
 
+# ---- scripts/kernel_packing.py: the numbers docs/results.md quotes ("What the packings and the
+# free surface account for"): the face-centred and offset-stacked lattices' n / n0 with the
+# code's kernel, and the sum form's support of a free-surface particle on the lattice, half its
+# weight in 2-D and 3-D
+out=$(/usr/bin/python3 scripts/kernel_packing.py --liquid 4 2>&1)
+echo "$out" | grep -q "face-centred cubic .* n/n0 0.9967 " && echo "$out" | grep -q "offset (l0/2, l0/2) .* n/n0 0.9951 " &&
+    echo "$out" | grep -q "2-D, on top .*h 1.0: 0.500 " && echo "$out" | grep -q "3-D, on top .*h 1.0: 0.500 " &&
+    echo "$out" | grep -q "3-D, in the hollow .*h 1.0: 0.459 " &&
+    ok "kernel_packing.py: fcc 0.9967 n0, offset stacking 0.9951 n0, a surface particle held at 0.500 g (0.459 g in a hollow)" ||
+    ko "kernel_packing.py" "$out"
+
 # ---- scripts/column_packing.py on synthetic 2-D columns (20 x 30 at l0 = 5 mm, h = 0.15 m):
 # the lattice under rho g (h - y) reads shrink 0, G / (rho g) 1, P = 0 at the top, P/hydro 1;
 # the same mass 2 % shorter (y * 0.98, rho / 0.98) reads shrink 0.02, G 1.0204, 0.6 l0 and
