@@ -325,7 +325,6 @@ mf_status case_from_spec(mf_case *c, spec *s, mf_err *e)
     c->surf_beta = real(s, mp, "surface_beta");
     c->surf_dense = real(s, mp, "surface_dense");
     c->grad = (int)real(s, mp, "gradient");
-    c->surf_grad = (int)real(s, mp, "surface_gradient");
     c->clamp_neg = (int)real(s, mp, "clamp_negative");
     c->wall_dens = (int)real(s, mp, "wall_density");
     c->coll_dist = real(s, mp, "collision_distance");

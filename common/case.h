@@ -16,7 +16,6 @@ enum { MOTION_NONE = 0, MOTION_ROLL = 1, MOTION_TABLE = 2 };
 enum { RAMP_NONE = 0, RAMP_TANH = 1 };
 enum { PROBE_PRESSURE = 0, PROBE_WAVE = 1, PROBE_DISPLACEMENT = 2 };
 enum { GRAD_SUM = 0, GRAD_MIN = 1 };
-enum { SGRAD_SUM = 0, SGRAD_CORRECTED = 1 }; /* mps.surface_gradient */
 enum { PRECOND_NONE = 0, PRECOND_JACOBI = 1 };
 
 typedef struct case_fill {
@@ -82,7 +81,7 @@ typedef struct mf_case {
     int coll_wall_all;        /* mps.collision_wall_all: coll_wall for every fluid particle */
     double gamma_time;        /* s: gamma = min(1, dt / gamma_time) when > 0 */
     double surf_dense;        /* -: never free surface at n >= surf_dense n0; 0: off */
-    int grad, surf_grad, ppe_maxit, precond, clamp_neg, wall_dens, wall_limit, escape_limit;
+    int grad, ppe_maxit, precond, clamp_neg, wall_dens, wall_limit, escape_limit;
     double hydro_split;
     double split_col, split_q_off, split_q_full; /* l0, -, - */
     double shift_cap, skin;         /* l0 */

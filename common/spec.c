@@ -202,13 +202,6 @@ static const spec_keydef KEYS[] = {
   "around it like a bubble of air); 0: off, the paper's rule"},
  {"mps", "gradient", SPEC_ENUM, "-", 0, 0, "sum", "sum|min", 0,
   "pressure gradient: sum = the paper's (P_j + P_i) form, minus the adjoint of the divergence: the projection cannot add kinetic energy; min = classic (P_j - P_min): not energy-stable, grows faster at smaller dt"},
- {"mps", "surface_gradient", SPEC_ENUM, "-", 0, 0, "sum", "sum|corrected", 0,
-  "pressure gradient at the free-surface particles: sum = mps.gradient's form, as in the bulk; corrected = "
-  "M^-1 sum_j (P_j - P_i) r_ij / r_ij^2 W_ij with M = sum_j W_ij r_ij r_ij^T / r_ij^2, exact for a linear pressure "
-  "on the one-sided stencil of a surface particle (the sum form holds a surface particle on the lattice at half its "
-  "weight, so the top layer sinks into the one below: scripts/kernel_packing.py, docs/results.md \"What the packings "
-  "and the free surface account for\"); a particle whose M is near singular (det M below 0.05 (n0/d)^d: a drop, a "
-  "jet's tip) keeps the sum form.  Not the adjoint of the divergence there: measured, not shipped"},
  {"mps", "wall_density", SPEC_BOOL, "-", 0, 1, "yes", NULL, 0,
   "the density term (n - n0) / n0 of eq. 8 in the wall particles' PPE rows as in the fluid's (the paper's); no: "
   "the wall rows keep the divergence term only.  A wall particle cannot move, so its density term only pushes the "

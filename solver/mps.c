@@ -124,7 +124,6 @@ mf_status mps_init(mps_sys *s, const mf_model *m, const mf_case *c, mf_err *e)
     p->shift = c->shift;
     p->shift_cap = c->shift_cap * m->l0;
     p->grad = c->grad;
-    p->surf_grad = c->surf_grad;
     p->clamp_neg = c->clamp_neg;
     p->wall_dens = c->wall_dens;
     p->wall_limit = c->wall_limit;
@@ -955,55 +954,6 @@ static mf_status split_eval(mps_sys *s, const double *P, int *on, mf_err *e)
     return MF_OK;
 }
 
-/* mps.surface_gradient = corrected: at free-surface particle i, grad P = M^-1 sum_j (P_j - P_i)
- * r_ij / r_ij^2 W_ij with M = sum_j W_ij r_ij r_ij^T / r_ij^2 (the first-order correction of
- * the difference form; on a full lattice M = (n0 / d) I and it is eq. 4's difference form).
- * Exact for a linear pressure on any stencil M is regular on, the one-sided stencil of a
- * surface particle among them, where the sum form reads half the gradient.  Returns 0 (the
- * caller keeps the sum form) where det M < 0.05 (n0 / d)^d: too few neighbours for a gradient. */
-static int surface_gradient(const mps_sys *s, const double *P, int i, double g[3])
-{
-    const mps_params *p = &s->par;
-    const int dim = p->dim;
-    double M[3][3] = {{0}}, b[3] = {0, 0, 0}, r[3], pi = clampv(p, P[i]);
-    for (nbr_off k = s->sstart[i]; k < s->sstart[i + 1]; k++) {
-        int j = s->sidx[k];
-        if (!LIVE(s->type[j]))
-            continue;
-        double d = dist(&s->x[3 * i], &s->x[3 * j], dim, r), w = kernel_w(d, p->re_n);
-        if (w == 0 || d == 0)
-            continue;
-        double f = w / (d * d), dp = clampv(p, P[j]) - pi;
-        for (int q = 0; q < dim; q++) {
-            b[q] += dp * r[q] * f;
-            for (int c = 0; c < dim; c++)
-                M[q][c] += r[q] * r[c] * f;
-        }
-    }
-    double full = p->n0 / dim, det;
-    if (dim == 2) {
-        det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
-        if (!(det >= 0.05 * full * full))
-            return 0;
-        g[0] = (M[1][1] * b[0] - M[0][1] * b[1]) / det;
-        g[1] = (M[0][0] * b[1] - M[1][0] * b[0]) / det;
-        g[2] = 0;
-        return 1;
-    }
-    double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1], c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2],
-           c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
-    det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
-    if (!(det >= 0.05 * full * full * full))
-        return 0;
-    /* M is symmetric: its inverse is the cofactor matrix over det */
-    double c11 = M[0][0] * M[2][2] - M[0][2] * M[2][0], c12 = M[0][2] * M[1][0] - M[0][0] * M[1][2],
-           c22 = M[0][0] * M[1][1] - M[0][1] * M[1][0];
-    g[0] = (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det;
-    g[1] = (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det;
-    g[2] = (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det;
-    return 1;
-}
-
 /* The pressure model's acceleration -<grad P>_i / rho, eq. 4 (sum form) or the classic
  * P_j - P_min form, of every fluid particle into acc, from P[] at the current positions;
  * returns the largest |a|. */
@@ -1018,16 +968,6 @@ static double accel_model(const mps_sys *s, const double *P, double *acc)
         if (s->type[i] != PT_FLUID)
             continue;
         double g[3] = {0, 0, 0}, r[3], pi = clampv(p, P[i]), pmin = pi;
-        if (p->surf_grad == SGRAD_CORRECTED && s->surf[i] && surface_gradient(s, P, i, g)) {
-            double a2 = 0;
-            for (int q = 0; q < 3; q++) {
-                double a = q < dim ? -g[q] / p->rho : 0;
-                acc[3 * i + q] = a;
-                a2 += a * a;
-            }
-            amax = a2 > amax ? a2 : amax;
-            continue;
-        }
         if (p->grad == GRAD_MIN)
             for (nbr_off k = st[i]; k < st[i + 1]; k++) {
                 int j = nb[k];

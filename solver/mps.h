@@ -39,7 +39,6 @@ typedef struct mps_params {
     double shift;                 /* particle shifting coefficient A (0: off) */
     double shift_cap;             /* largest shift per step, m */
     int grad;                     /* GRAD_SUM or GRAD_MIN */
-    int surf_grad;                /* SGRAD_SUM or SGRAD_CORRECTED: the gradient at free-surface particles */
     int clamp_neg;                /* gradient of max(P, 0) */
     int wall_dens;                /* the density term in the wall rows too (mps.wall_density) */
     int wall_limit;               /* walls' inner surfaces are a hard limit for fluid */

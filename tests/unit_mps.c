@@ -237,69 +237,6 @@ static double hydrostatic_accel_error(double split)
     return err;
 }
 
-/* mps.surface_gradient: the lattice column given P = rho g (y_top - y) (fluid and walls, the
- * top layer at 0, the free surface), the top layer's pressure acceleration.  For the sum form
- * the walls above the water read 0 (as mps.clamp_negative makes them act); for the corrected
- * form the field is linear everywhere, clamp off, so that it is exact beside the walls too.  The sum form holds
- * a surface particle at half its weight (scripts/kernel_packing.py: 0.500 g on the lattice,
- * 2-D and 3-D); the corrected gradient is exact for the linear field, g within roundoff.
- * Returns the mean a_y / g over the top layer's fluid particles 3 l0 or more from the side
- * walls (all of them in 3-D, whose column is too narrow), and in *worst the largest
- * |a - g e_y| / g over the whole top layer. */
-static double surface_support(const char *path, const char *form, double *worst)
-{
-    char sg[64];
-    snprintf(sg, sizeof sg, "mps.surface_gradient=%s", form);
-    int linear = strcmp(form, "corrected") == 0;
-    char *sets[] = {"fluid.viscosity=0", "mps.collision_distance=0", sg, linear ? "mps.clamp_negative=no" : "mps.clamp_negative=yes"};
-    scene sc;
-    *worst = -1;
-    if (setup(&sc, path, 4, sets))
-        return -1;
-    mps_sys *s = &sc.s;
-    int dim = s->par.dim;
-    double l0 = s->par.l0, top = -1e30, W = 0, g = s->par.g, rho = s->par.rho, mean = -1;
-    for (int i = 0; i < s->np; i++)
-        if (s->type[i] == PT_FLUID) {
-            top = fmax(top, s->x[3 * i + 1]);
-            W = fmax(W, s->x[3 * i] + 0.5 * l0);
-        }
-    mps_step_stats st;
-    mf_err e;
-    mf_err_clear(&e);
-    double *P = calloc((size_t)s->np, sizeof *P), *acc = calloc(3 * (size_t)s->np, sizeof *acc);
-    if (P && acc && !mps_step(s, &sc.mo, 0, 1e-9, &st, &e)) { /* lists and free surface; moves nothing that counts */
-        for (int i = 0; i < s->np; i++)
-            P[i] = s->type[i] == PT_DUMMY ? 0 : rho * g * (linear ? top - s->x[3 * i + 1] : fmax(0, top - s->x[3 * i + 1]));
-        double sum = 0, wmax = 0;
-        int n = 0, ntop = 0, nsurf = 0;
-        if (mps_pressure_accel(s, P, acc, &e) >= 0)
-            for (int i = 0; i < s->np; i++) {
-                double x = s->x[3 * i];
-                if (s->type[i] != PT_FLUID || fabs(s->x[3 * i + 1] - top) > 0.01 * l0)
-                    continue;
-                ntop++;
-                nsurf += s->surf[i] != 0;
-                double d2 = 0;
-                for (int q = 0; q < dim; q++) {
-                    double a = acc[3 * i + q] - (q == 1 ? g : 0);
-                    d2 += a * a;
-                }
-                wmax = fmax(wmax, sqrt(d2) / g);
-                if (dim == 3 || (x >= 3 * l0 && x <= W - 3 * l0)) {
-                    sum += acc[3 * i + 1] / g;
-                    n++;
-                }
-            }
-        if (n && nsurf == ntop)
-            mean = sum / n, *worst = wmax;
-    }
-    free(P);
-    free(acc);
-    teardown(&sc);
-    return mean;
-}
-
 /* index of the fluid particle nearest (x, y) */
 static int nearest_fluid(const mps_sys *s, double x, double y)
 {
@@ -1211,16 +1148,6 @@ int main(void)
     TL_CHECK(e0 > 0 && e3 >= 0 && e3 < 0.5 * e0,
              "the hydrostatic split removes most of the sum form's error on a jittered column at rest",
              "rms error %.4f with the split, %.4f without", e3, e0);
-    for (int k = 0; k < 2; k++) {
-        const char *path = k ? "cases/hydrostatic3d.spec" : "cases/hydrostatic2d.spec";
-        double ws, wc, ms = surface_support(path, "sum", &ws), mc = surface_support(path, "corrected", &wc);
-        TL_CHECK(fabs(ms - 0.5) < 0.01, k ? "the sum form holds the 3-D lattice column's top layer at half its weight (0.500 g)"
-                                          : "the sum form holds the 2-D lattice column's top layer at half its weight (0.500 g)",
-                 "mean a_y %.4f g", ms);
-        TL_CHECK(mc > 0 && wc >= 0 && wc < 1e-9, k ? "mps.surface_gradient = corrected: the 3-D top layer held at g exactly"
-                                                   : "mps.surface_gradient = corrected: the 2-D top layer held at g exactly",
-                 "mean a_y %.6f g, worst |a - g| %.3g g", mc, wc);
-    }
     wall_limit(1);
     wall_limit(0);
     lone_particle();
