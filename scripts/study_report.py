@@ -253,6 +253,10 @@ def main(argv):
           "peaks are the cycles' largest 10 ms means (single samples stand 1.2-8 times above them; their "
           "means in brackets).\n")
 
+    def stiffest_first(group):
+        """the cases from the rigid tank to the softest walls"""
+        return sorted(group, key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
+
     def mean_after_first(c, label):
         dim, E, names, rows = info[c]
         if label not in names or len(rows) < 2:
@@ -265,7 +269,7 @@ def main(argv):
         group = [c for c in cases if info[c][0] == dim and info[c][3]]
         if not group:
             continue
-        byE = sorted(group, key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
+        byE = stiffest_first(group)
         def peak(c):
             """the mean peak at P after the first cycle, Pa (the 10 ms means, or the samples' when
             the case has no probes.csv), and how it reads, or (None, None)"""
@@ -314,8 +318,7 @@ def main(argv):
     # alternates from step to step, so what a peak means depends on the window it is read over
     sweep = {c: window_sweep(os.path.join(sdir, c, "probes.csv"), period) for c in cases}
     for dim in ("3", "2"):
-        group = sorted([c for c in cases if info[c][0] == dim and sweep[c] and len(next(iter(sweep[c].values()))) >= 2],
-                       key=lambda c: -(float(info[c][1]) if info[c][1] else 1e30))
+        group = stiffest_first([c for c in cases if info[c][0] == dim and sweep[c] and len(sweep[c][0.01]) >= 2])
         if not group:
             continue
         print("\n## %s-D: pressure peaks at P against the averaging window\n" % dim)
