@@ -175,7 +175,7 @@ static const spec_keydef KEYS[] = {
   "order like Newmark, the modes far above 1/dt lose all but this fraction of their amplitude each step, those "
   "far below it almost nothing.  The staggered coupling at large steps feeds the walls' modes near 1/dt "
   "(docs/results.md, \"Numerical damping of the walls' chatter\")"},
- {"time", "output_interval", SPEC_REAL, "s", 0, 1e6, "0.001", NULL, SPEC_RUNTIME, "probe sampling interval"},
+ {"time", "output_interval", SPEC_REAL, "s", 0, 1e6, "0.001", NULL, SPEC_RUNTIME, "probe sampling interval: the probes are sampled at the first step boundary at or after each multiple of it (so an alternation of the pressure from step to step is sampled at one parity or by the steps' lengths: docs/results.md, \"The pressure an engineer reads\"); 0: at every step"},
  {"time", "snapshot_interval", SPEC_REAL, "s", 0, 1e6, "0.05", NULL, SPEC_RUNTIME,
   "particle snapshot interval; 0: none"},
  {"time", "checkpoint_steps", SPEC_INT, "-", 0, 1e9, "1000", NULL, SPEC_RUNTIME, "checkpoint every N steps; 0: off"},

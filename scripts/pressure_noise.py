@@ -15,8 +15,16 @@ the samples minus their mean; the impacts' own content lies below: a 10 ms rise 
 lag1, the correlation of consecutive residuals (sample - running mean): near -1 the pressure
 alternates from one sample to the next (with one sample per step, an odd-even mode in time).
 
+lag1 and the noise mean what they say only on a record sampled at every step
+(`--set time.output_interval=0`): sampled every second or third step, an alternation from step
+to step aliases to one parity or to the steps' lengths (the probes take the first step boundary
+after each interval, so a long step is sampled more often), and the 10 ms peaks carry that
+bias as well.  The script says so on stderr when RUNDIR/summary.txt counts more steps than the
+record has samples.
+
 Usage: pressure_noise.py [--period T] [--window S] [--probe NAME] RUNDIR...
 (T 1.6312 s, the shipped roll; S 0.01 s).  Prints one table; exit 2 on bad usage."""
+import os
 import sys
 
 import h5py
@@ -56,6 +64,19 @@ def stats(t, v, period, window):
     return dt, rows, hf, lag1
 
 
+def summary_steps(run):
+    """the steps RUNDIR/summary.txt counts, or None without it"""
+    try:
+        with open(os.path.join(run, "summary.txt")) as f:
+            for line in f:
+                k, _, v = line.partition("=")
+                if k.strip() == "steps":
+                    return int(v)
+    except (OSError, ValueError):
+        pass
+    return None
+
+
 def main(argv):
     period, window, only, runs = 1.6312, 0.01, None, []
     a = iter(argv[1:])
@@ -81,6 +102,11 @@ def main(argv):
     for r in runs:
         with h5py.File(r + "/probes.h5", "r") as f:
             t = f["time"][:]
+            steps = summary_steps(r)
+            if steps and len(t) < 0.9 * steps:
+                print("pressure_noise.py: %s: %d samples for %d steps: a step-to-step alternation is aliased "
+                      "(lag1, noise and the peaks carry the sampled steps' bias); sample every step with "
+                      "--set time.output_interval=0" % (r, len(t), steps), file=sys.stderr)
             for name, d in f["probes"].items():
                 ty = d.attrs["type"]
                 ty = ty.decode() if isinstance(ty, bytes) else str(ty)

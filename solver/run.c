@@ -356,7 +356,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             }
             probe_sample(c, &s, &mo, t, where, val);
             st = runio_probes_append(&pr, t, val, e);
-            next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
+            next_out += c->out_dt; /* time.output_interval = 0: a sample at every step */
             while (c->out_dt > 0 && next_out <= t + eps)
                 next_out += c->out_dt;
         }
@@ -641,7 +641,9 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
                              ? couple_interp_w(&m->st[c->probe[q].structure], m->dim, w[c->probe[q].structure], c->probe[q].pos)
                              : 0.0;
             st = runio_probes_append(&pr, t, val, e);
-            next_out += c->out_dt > 0 ? c->out_dt : INFINITY;
+            next_out += c->out_dt;
+            while (c->out_dt > 0 && next_out <= t + eps)
+                next_out += c->out_dt;
         }
         if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
             for (int k = 0; k < ns; k++) {

@@ -54,6 +54,20 @@ awk -F' = ' -v w1="$w1" '{ v[$1] = $2 } END { prev = v["wall_s"] - v["wall_s_thi
     ko "dam break: the resumed summary's wall_s counts the first process too (from the checkpoint)" \
         "first process $w1 s; $(grep -E '^(wall_s|particle_steps_per_s|particles|steps) ' "$TMP/db_r/summary.txt" | tr '\n' ' ')"
 
+# time.output_interval = 0: a probe sample at every step boundary (an alternation of the
+# pressure from step to step is then in the record, not aliased), also across a resume
+run "$TMP/db0_ref" "$TMP/db.h5" $DB --set time.output_interval=0 &&
+    run "$TMP/db0_r" "$TMP/db.h5" $DB --set time.output_interval=0 --set time.end=0.025 && resume "$TMP/db0_r" --set time.end=0.05 &&
+    same "dam break, a sample at every step: stopped and resumed = uninterrupted" "$TMP/db0_ref" "$TMP/db0_r"
+/usr/bin/python3 - "$TMP/db0_ref" <<'EOF'
+import sys, h5py, numpy
+t = h5py.File(sys.argv[1] + "/probes.h5", "r")["time"][:]
+steps = [int(l.split("=")[1]) for l in open(sys.argv[1] + "/summary.txt") if l.startswith("steps =")][0]
+sys.exit(not (len(t) == steps + 1 and t[0] == 0 and numpy.all(numpy.diff(t) > 0) and abs(t[-1] - 0.05) < 1e-9))
+EOF
+[ $? -eq 0 ] && ok "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end" ||
+    ko "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end" "$(grep '^steps' "$TMP/db0_ref/summary.txt")"
+
 T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
 run "$TMP/t2_ref" "$TMP/t2.h5" $T2 && clean "rolling tank" "$TMP/t2_ref"
 run "$TMP/t2_r" "$TMP/t2.h5" $T2 --set time.end=0.016 && resume "$TMP/t2_r" --set time.end=0.03 &&
