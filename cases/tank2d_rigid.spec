@@ -41,7 +41,7 @@ position = 0.005 0
 [time]
 end = 8.0
 dt = 1e-4
-output_interval = 0.001
+output_interval = 0          # probes at every step: a pressure alternating from step to step is sampled, not aliased (docs/results.md, "The pressure an engineer reads")
 snapshot_interval = 0.05
 checkpoint_steps = 2000
 

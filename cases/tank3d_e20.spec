@@ -97,7 +97,7 @@ structure = left
 [time]
 end = 8.0                  # s (about 5 roll periods)
 dt = 1e-4                  # s (paper, fluid and structure)
-output_interval = 0.001    # s: probes
+output_interval = 0        # probes at every step: a pressure alternating from step to step is sampled, not aliased (docs/results.md, "The pressure an engineer reads")
 snapshot_interval = 0.05   # s: particle snapshots
 checkpoint_steps = 2000
 

@@ -80,6 +80,20 @@ static mf_status write_text(const char *dir, const char *name, const char *text,
     return MF_OK;
 }
 
+/* The time of the probe sample after the one just taken at t: the next multiple of
+ * time.output_interval beyond t, or with interval 0 (a sample at every step) a time just past t,
+ * so that the next step boundary samples and a run resumed at t does not sample t again (the
+ * checkpoint at a step boundary follows that boundary's outputs). */
+static double next_sample(double interval, double next, double t, double eps)
+{
+    if (interval <= 0)
+        return t + 2 * eps;
+    next += interval;
+    while (next <= t + eps)
+        next += interval;
+    return next;
+}
+
 static mf_status write_snapshot(const char *rundir, int index, const mps_sys *s, int step, double t, int nst,
                                const runio_struct *rst, mf_err *e)
 {
@@ -356,9 +370,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             }
             probe_sample(c, &s, &mo, t, where, val);
             st = runio_probes_append(&pr, t, val, e);
-            next_out += c->out_dt; /* time.output_interval = 0: a sample at every step */
-            while (c->out_dt > 0 && next_out <= t + eps)
-                next_out += c->out_dt;
+            next_out = next_sample(c->out_dt, next_out, t, eps);
         }
         if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
             double R[9], d[3];
@@ -641,9 +653,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
                              ? couple_interp_w(&m->st[c->probe[q].structure], m->dim, w[c->probe[q].structure], c->probe[q].pos)
                              : 0.0;
             st = runio_probes_append(&pr, t, val, e);
-            next_out += c->out_dt;
-            while (c->out_dt > 0 && next_out <= t + eps)
-                next_out += c->out_dt;
+            next_out = next_sample(c->out_dt, next_out, t, eps);
         }
         if (!st && c->snap_dt > 0 && t >= next_snap - eps) {
             for (int k = 0; k < ns; k++) {

@@ -8,6 +8,12 @@ check() { # name condition-command...
     name=$1; shift
     if "$@"; then ok "$name"; else ko "$name" "command failed: $*"; fi
 }
+# h5same A B: two HDF5 files hold the same data (h5diff, data only).  h5diff exits 0 on objects
+# it cannot compare (a dataset of another length: a probe record with a sample more), and says
+# so only with -c: such a pair is a difference here.
+h5same() {
+    out=$(h5diff -q -c "$1" "$2" 2>&1) && ! printf '%s' "$out" | grep -q "Not comparable"
+}
 # differ dirA dirB: prints why two run folders differ and succeeds, or fails when they are the
 # same: every snapshot and probes.h5 equal by h5diff (data only), no gaps, no extra files, and
 # summary.txt equal but for the wall-time lines (the restart and motion-table tests)
@@ -15,7 +21,7 @@ differ() {
     a=$(cd "$1/snap" && ls); b=$(cd "$2/snap" && ls)
     [ "$a" = "$b" ] || { echo "snapshot lists differ: [$a] [$b]"; return 0; }
     for f in "$1"/snap/*.h5 "$1/probes.h5"; do
-        h5diff -q "$f" "$2/${f#$1/}" >/dev/null 2>&1 || { echo "differs: ${f#$1/}"; return 0; }
+        h5same "$f" "$2/${f#$1/}" || { echo "differs: ${f#$1/}"; return 0; }
     done
     strip() { grep -Ev '^(wall_s|wall_s_this_process|particle_steps_per_s|fluid_particle_steps_per_s|peak_memory_mb|time_[a-z_]*_s|[^ ]*_this_process) ' "$1/summary.txt"; }
     [ "$(strip "$1")" = "$(strip "$2")" ] || { echo "summary differs: $(strip "$1" | diff - "$2/summary.txt" | tr '\n' ' ')"; return 0; }

@@ -11,7 +11,7 @@ same() { # name dirA dirB
     bad=0
     for f in "$2"/snap/*.h5 "$2/probes.h5"; do
         g="$3/${f#$2/}"
-        h5diff -q "$f" "$g" >/dev/null 2>&1 || { bad=1; echo "# differs: $f $g"; }
+        h5same "$f" "$g" || { bad=1; echo "# differs: $f $g"; }
     done
     [ $bad -eq 0 ] && ok "$1" || ko "$1" "outputs differ"
 }

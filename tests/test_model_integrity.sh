@@ -40,7 +40,7 @@ for i in $(seq -w 0 59); do
     c="$TMP/c$i.h5"
     solve "$c" "$TMP/r$i"
     if [ $rc -eq 0 ]; then
-        if h5diff -q "$M" "$c" >/dev/null 2>&1; then harmless=$((harmless + 1)); else
+        if h5same "$M" "$c"; then harmless=$((harmless + 1)); else
             bad=$((bad + 1)) notes="$notes [c$i ran on changed data: $(h5diff -q "$M" "$c" 2>&1 | head -2 | tr '\n' ' ')]"
         fi
     elif { [ $rc -eq 2 ] || [ $rc -eq 3 ]; } && [ "$(wc -l <"$TMP/r$i.err")" -eq 1 ] &&

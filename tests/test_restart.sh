@@ -59,14 +59,23 @@ awk -F' = ' -v w1="$w1" '{ v[$1] = $2 } END { prev = v["wall_s"] - v["wall_s_thi
 run "$TMP/db0_ref" "$TMP/db.h5" $DB --set time.output_interval=0 &&
     run "$TMP/db0_r" "$TMP/db.h5" $DB --set time.output_interval=0 --set time.end=0.025 && resume "$TMP/db0_r" --set time.end=0.05 &&
     same "dam break, a sample at every step: stopped and resumed = uninterrupted" "$TMP/db0_ref" "$TMP/db0_r"
-/usr/bin/python3 - "$TMP/db0_ref" <<'EOF'
+# (the resumed run too: a checkpoint follows its step boundary's sample, which the resumed run
+# must not take again; a checkpoint every 7 steps, not at the stop only)
+run "$TMP/db0_k" "$TMP/db.h5" $DB --set time.output_interval=0 --set time.checkpoint_steps=7 --set time.end=0.025 &&
+    resume "$TMP/db0_k" --set time.end=0.05
+/usr/bin/python3 - "$TMP/db0_ref" "$TMP/db0_r" "$TMP/db0_k" <<'EOF'
 import sys, h5py, numpy
-t = h5py.File(sys.argv[1] + "/probes.h5", "r")["time"][:]
-steps = [int(l.split("=")[1]) for l in open(sys.argv[1] + "/summary.txt") if l.startswith("steps =")][0]
-sys.exit(not (len(t) == steps + 1 and t[0] == 0 and numpy.all(numpy.diff(t) > 0) and abs(t[-1] - 0.05) < 1e-9))
+bad = []
+for run in sys.argv[1:]:
+    t = h5py.File(run + "/probes.h5", "r")["time"][:]
+    steps = [int(l.split("=")[1]) for l in open(run + "/summary.txt") if l.startswith("steps =")][0]
+    if not (len(t) == steps + 1 and t[0] == 0 and numpy.all(numpy.diff(t) > 0) and abs(t[-1] - 0.05) < 1e-9):
+        bad.append("%s: %d samples for %d steps" % (run, len(t), steps))
+print("; ".join(bad))
+sys.exit(1 if bad else 0)
 EOF
-[ $? -eq 0 ] && ok "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end" ||
-    ko "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end" "$(grep '^steps' "$TMP/db0_ref/summary.txt")"
+[ $? -eq 0 ] && ok "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end, resumed runs too" ||
+    ko "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end, resumed runs too" "see above"
 
 T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
 run "$TMP/t2_ref" "$TMP/t2.h5" $T2 && clean "rolling tank" "$TMP/t2_ref"
