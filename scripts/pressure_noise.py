@@ -3,15 +3,15 @@
 reads").  For every pressure probe of each RUNDIR/probes.h5 and every whole roll period:
 
   peak     the largest sample, Pa
-  win      the largest 10 ms centred running mean (trapezoidal, so an alternation from sample to
-           sample cancels in it: the impact peak that single samples do not move; the window
-           is a case-independent physical time), Pa
+  win      the largest 10 ms centred running mean (time-weighted, trapezoidal, so an alternation
+           from sample to sample cancels in it: the impact peak that single samples do not move;
+           the window is a case-independent physical time), Pa
   ratio    peak / win: how far one sample stands above the impact
   noise    rms of (sample - running mean) over the period, % of win (the record's first and
            last 5 ms, where the window is cut, are left out of every figure)
   spikes   samples above twice the running mean and above win / 2 (isolated excursions)
 and over the whole record hf, the share of the signal's variance above 50 Hz (periodogram of
-the samples minus their mean; the impacts' own content lies below: a 10 ms rise is 50 Hz), and
+the samples minus their mean, taken as evenly spaced at their median spacing; the impacts' own content lies below: a 10 ms rise is 50 Hz), and
 lag1, the correlation of consecutive residuals (sample - running mean): near -1 the pressure
 alternates from one sample to the next (with one sample per step, an odd-even mode in time).
 
@@ -31,22 +31,22 @@ import h5py
 import numpy
 
 
-def running_mean(v, h):
-    """centred running mean over 2 h sample intervals: the trapezoidal rule over the 2 h + 1
-    samples i - h .. i + h (half weights at the two ends, so a sample-to-sample alternation
-    cancels exactly); NaN within h samples of the record's ends, where the window is cut"""
-    n = len(v)
-    c = numpy.concatenate(([0.0], numpy.cumsum(v)))
-    i = numpy.arange(n)
-    m = numpy.full(n, numpy.nan)
-    k = i[(i >= h) & (i + h < n)]
-    m[k] = (c[k + h + 1] - c[k - h] - 0.5 * (v[k - h] + v[k + h])) / (2 * h)
+def running_mean(t, v, w):
+    """centred time-weighted running mean over w: the trapezoidal integral of the samples,
+    interpolated at t - w/2 and t + w/2, over w (on evenly spaced samples 2 h apart from w = 2 h dt
+    the trapezoidal rule over 2 h + 1 samples, half weights at the two ends, so an alternation
+    from sample to sample cancels exactly; on a record sampled at every adaptive step, a stretch
+    of short steps counts by its time, not by its samples); NaN where the window leaves the record"""
+    I = numpy.concatenate(([0.0], numpy.cumsum(0.5 * (v[1:] + v[:-1]) * numpy.diff(t))))
+    m = numpy.full(len(v), numpy.nan)
+    k = (t - w / 2 >= t[0]) & (t + w / 2 <= t[-1])
+    m[k] = (numpy.interp(t[k] + w / 2, t, I) - numpy.interp(t[k] - w / 2, t, I)) / w
     return m
 
 
 def stats(t, v, period, window):
     dt = float(numpy.median(numpy.diff(t)))
-    m = running_mean(v, max(1, int(round(window / (2 * dt)))))
+    m = running_mean(t, v, window)
     rows = []
     for c in range(int(t[-1] / period + 1e-3)):  # the last sample may fall a step short of k T
         sel = (t >= c * period) & (t < (c + 1) * period) & numpy.isfinite(m)

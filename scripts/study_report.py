@@ -49,13 +49,32 @@ def cycles(path):
     return names, rows
 
 
-def running_mean(v, k):
-    """Centred running mean over k samples (fewer at the ends)."""
-    c = [0.0]
-    for x in v:
-        c.append(c[-1] + x)
-    h, n = k // 2, len(v)
-    return [(c[min(n, i + h + 1)] - c[max(0, i - h)]) / (min(n, i + h + 1) - max(0, i - h)) for i in range(n)]
+class TimeMean:
+    """Time-weighted means of a record (t, v) that need not be evenly sampled (the probes sample at
+    every step of an adaptive step: docs/results.md, "The pressure an engineer reads"): the
+    trapezoidal integral of the samples, interpolated at the window's ends.  On evenly spaced
+    samples the mean over 2 h intervals is the trapezoidal mean over 2 h + 1 samples (half weights
+    at the ends), so an alternation from sample to sample cancels in it."""
+
+    def __init__(self, t, v):
+        self.t, self.I = t, [0.0]
+        for i in range(1, len(t)):
+            self.I.append(self.I[-1] + 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]))
+
+    def integral(self, x):
+        t, I = self.t, self.I
+        j = min(max(bisect.bisect_right(t, x) - 1, 0), len(t) - 2)
+        f = (x - t[j]) / (t[j + 1] - t[j])
+        return I[j] + (I[j + 1] - I[j]) * f if f <= 1 else I[j + 1]
+
+    def mean(self, a, b):
+        """the mean over [a, b], cut to the record"""
+        a, b = max(a, self.t[0]), min(b, self.t[-1])
+        return (self.integral(b) - self.integral(a)) / (b - a) if b > a else float("nan")
+
+    def centred(self, w):
+        """the centred running mean over w at every sample (cut to the record at its ends)"""
+        return [self.mean(x - w / 2, x + w / 2) for x in self.t]
 
 
 def probe_columns(csv_path, *names):
@@ -71,55 +90,31 @@ def probe_columns(csv_path, *names):
 
 
 def window_peaks(csv_path, period, window=0.01):
-    """Per whole roll cycle (1, 2, ...), the largest `window`-wide centred running mean of P from a
-    case's probes.csv, Pa: the trapezoidal mean of scripts/pressure_noise.py ("win"; an
-    alternation from sample to sample cancels in it, a single sample counts 1/(2 h)), over the
-    samples whose window lies inside the record.  The impact pressure single samples do not move
-    (docs/results.md, "The pressure an engineer reads").  None without the column."""
-    cols = probe_columns(csv_path, "P_Pa")
-    if cols is None:
-        return None
-    t, v = cols
-    dt = sorted(b - a for a, b in zip(t, t[1:]))[(len(t) - 1) // 2]
-    h = max(1, int(round(window / (2 * dt))))
-    c = [0.0]
-    for x in v:
-        c.append(c[-1] + x)
-    peaks = {}
-    for i in range(h, len(v) - h):
-        m = (c[i + h + 1] - c[i - h] - 0.5 * (v[i - h] + v[i + h])) / (2 * h)
-        k = int((t[i] + 1e-9) / period) + 1
-        if k * period <= t[-1] + 1e-9:
-            peaks[k] = max(peaks.get(k, m), m)
-    return [peaks[k] for k in sorted(peaks)]
+    """Per whole roll cycle (1, 2, ...), the largest `window`-wide centred time-weighted mean of P
+    from a case's probes.csv, Pa (TimeMean; scripts/pressure_noise.py's "win"; a single sample
+    between samples 1 ms apart counts 1 ms / window in it), over the samples whose window lies
+    inside the record.  The impact pressure single samples do not move (docs/results.md, "The
+    pressure an engineer reads").  None without the column."""
+    w = window_sweep(csv_path, period, (window,))
+    return None if w is None else w[window]
 
 
 def window_sweep(csv_path, period, windows=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05)):
     """Per averaging window w (s): per whole roll cycle, the largest mean of P over [t - w/2,
-    t + w/2] (time-weighted: the trapezoidal integral of the samples, interpolated at the window's
-    ends, over w; the centres t are the samples whose window lies inside the record), Pa.  A
-    dict {w: [cycle 1, cycle 2, ...]}, or None without the column.  Unlike window_peaks it does
-    not assume evenly spaced samples, so windows shorter than a few samples still mean time."""
+    t + w/2] (TimeMean; the centres t are the samples whose window lies inside the record), Pa.
+    A dict {w: [cycle 1, cycle 2, ...]}, or None without the column."""
     cols = probe_columns(csv_path, "P_Pa")
     if cols is None:
         return None
     t, v = cols
-    I = [0.0]
-    for i in range(1, len(t)):
-        I.append(I[-1] + 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]))
-
-    def integral(x):
-        j = min(max(bisect.bisect_right(t, x) - 1, 0), len(t) - 2)
-        f = (x - t[j]) / (t[j + 1] - t[j])
-        return I[j] + (I[j + 1] - I[j]) * f if f <= 1 else I[j + 1]
-
+    tm = TimeMean(t, v)
     out = {}
     for w in windows:
         peaks = {}
         for i in range(len(t)):
             if t[i] - w / 2 < t[0] or t[i] + w / 2 > t[-1]:
                 continue
-            m = (integral(t[i] + w / 2) - integral(t[i] - w / 2)) / w
+            m = tm.mean(t[i] - w / 2, t[i] + w / 2)
             k = int((t[i] + 1e-9) / period) + 1
             if k * period <= t[-1] + 1e-9:
                 peaks[k] = max(peaks.get(k, m), m)
@@ -138,17 +133,17 @@ def vibration_decay(csv_path, period, probe="B", window=0.06):
     if cols is None:
         return None
     t, p, wm = cols
-    dt = (t[-1] - t[0]) / (len(t) - 1)
-    P = running_mean(p, max(1, int(round(0.01 / dt))))
+    P = TimeMean(t, p).centred(0.01)
     w = [1e3 * x for x in wm]
-    slow = running_mean(w, max(1, int(round(window / dt))))
+    slow = TimeMean(t, w).centred(window)
     res = [a - b for a, b in zip(w, slow)]
+    sq = TimeMean(t, [x * x for x in res])
     top = max(P) if P else 0
     out = []
 
-    def rms(a, b):
-        v = [res[i] for i in range(len(t)) if a <= t[i] < b]
-        return math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")
+    def rms(a, b):  # time-weighted: the samples of a dense stretch of steps count by their time
+        m = sq.mean(a, b)
+        return math.sqrt(m) if m >= 0 else float("nan")
 
     for c in range(2, int((t[-1] + 1e-9) / period) + 1):
         idx = [i for i in range(len(t)) if (c - 1) * period <= t[i] < c * period]

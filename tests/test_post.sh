@@ -499,6 +499,26 @@ print(' '.join('%.0f' % (sum(w[k][1:]) / len(w[k][1:])) for k in sorted(w)), len
 [ "$out" = "5000 5000 4400 2700 1850 1340 3" ] &&
     ok "study_report.py: the window sweep reads a pulse on uneven samples exactly over 1-50 ms windows" ||
     ko "study_report.py window sweep on a synthetic record" "$out (want 5000 5000 4400 2700 1850 1340 3)"
+# the same record: study_report.py's 10 ms peaks (the report's column) and pressure_noise.py's
+# "win" read 2,700 Pa in each cycle (a sample-count window at the median spacing reads the dense
+# stretch's 0.5 ms, 5,000 Pa: both did before the probes sampled every step)
+out=$(cd scripts && /usr/bin/python3 -c "
+import study_report as s, sys
+print(' '.join('%.0f' % p for p in s.window_peaks(sys.argv[1] + '/ws.csv', 1.6312)))" "$TMP" 2>&1)
+mkdir -p "$TMP/pn_uneven"
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys, h5py, numpy
+d = numpy.loadtxt(sys.argv[1] + "/ws.csv", delimiter=",", skiprows=1)
+with h5py.File(sys.argv[1] + "/pn_uneven/probes.h5", "w") as f:
+    f["time"] = d[:, 0]
+    p = f.create_dataset("probes/P", data=d[:, 1])
+    p.attrs["type"] = "pressure"
+    p.attrs["index"] = numpy.array([0], dtype="i4")
+PY
+pn=$(/usr/bin/python3 scripts/pressure_noise.py "$TMP/pn_uneven" 2>&1 | awk -F'|' '$3 ~ /P/ { printf "%s", $6 }')
+[ "$out" = "2700 2700 2700" ] && [ "$pn" = " 2700  2700  2700 " ] &&
+    ok "study_report.py 10 ms peaks and pressure_noise.py's win: 2,700 Pa on the uneven record (time-weighted)" ||
+    ko "10 ms peaks on the uneven record" "study_report: $out; pressure_noise: $pn (want 2700 x 3)"
 
 # ---- scripts/kernel_packing.py: the numbers docs/results.md quotes ("What the packings and the
 # free surface account for"): the face-centred and offset-stacked lattices' n / n0 with the
