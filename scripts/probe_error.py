@@ -4,7 +4,7 @@ Usage: probe_error.py RUN REF [--window W] [--period T] [--from T0] [--csv]
 
 For every probe both runs have, over the times both cover from T0 (default 0):
   wave probes       e_rms  = rms(h - h_ref) / (max h_ref - min h_ref)
-  pressure probes   the window means: P averaged over consecutive windows W wide (default
+  pressure probes   the window means: P averaged over consecutive windows W wide (time-weighted; default
                     0.01 s: shorter than an impact's rise in the tanks here, far longer than the
                     single-sample spikes); e_rms = rms(Pw - Pw_ref) / max Pw_ref, and with
                     --period, e_peak = max over whole periods of |peak Pw - peak Pw_ref| / peak
@@ -31,12 +31,15 @@ def load(run):
 
 
 def window_means(t, v, t0, t1, w):
+    """P over consecutive windows [e, e + w) from t0: time-weighted (the trapezoidal integral of
+    the samples over the window, interpolated at its ends), so that the stretch of short steps an
+    impact takes when the probes sample every step counts by its time, not by its samples; NaN
+    for a window the record does not cover"""
     edges = numpy.arange(t0, t1 - 0.5 * w, w)
-    k = numpy.searchsorted(edges, t, side="right") - 1
-    ok = (k >= 0) & (t < edges[-1] + w) if len(edges) else numpy.zeros_like(t, bool)
-    s = numpy.bincount(k[ok], v[ok], len(edges))
-    c = numpy.bincount(k[ok], None, len(edges))
-    return edges, numpy.where(c > 0, s / numpy.maximum(c, 1), numpy.nan)
+    I = numpy.concatenate(([0.0], numpy.cumsum(0.5 * (v[1:] + v[:-1]) * numpy.diff(t))))
+    inside = (edges >= t[0]) & (edges + w <= t[-1] + 1e-9 * w)
+    m = (numpy.interp(edges + w, t, I) - numpy.interp(edges, t, I)) / w
+    return edges, numpy.where(inside, m, numpy.nan)
 
 
 def main(argv):
