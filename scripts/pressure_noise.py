@@ -22,7 +22,11 @@ after each interval, so a long step is sampled more often), and the 10 ms peaks 
 bias as well.  The script says so on stderr when RUNDIR/summary.txt counts more steps than the
 record has samples.
 
-Usage: pressure_noise.py [--period T] [--window S] [--probe NAME] RUNDIR...
+--decimate D reads a record as the solver would have sampled it at time.output_interval = D:
+the first sample at or after each multiple of D (on a record sampled at every step: what an
+interval does to the figures, on the same run).
+
+Usage: pressure_noise.py [--period T] [--window S] [--probe NAME] [--decimate D] RUNDIR...
 (T 1.6312 s, the shipped roll; S 0.01 s).  Prints one table; exit 2 on bad usage."""
 import os
 import sys
@@ -78,7 +82,7 @@ def summary_steps(run):
 
 
 def main(argv):
-    period, window, only, runs = 1.6312, 0.01, None, []
+    period, window, only, decim, runs = 1.6312, 0.01, None, 0.0, []
     a = iter(argv[1:])
     try:
         for x in a:
@@ -88,6 +92,10 @@ def main(argv):
                 window = float(next(a))
             elif x == "--probe":
                 only = next(a)
+            elif x == "--decimate":
+                decim = float(next(a))
+                if not decim > 0:
+                    raise ValueError(x)
             elif x.startswith("-"):
                 raise ValueError(x)
             else:
@@ -102,8 +110,13 @@ def main(argv):
     for r in runs:
         with h5py.File(r + "/probes.h5", "r") as f:
             t = f["time"][:]
+            keep = numpy.arange(len(t))
+            if decim > 0:  # the solver's rule: the first step boundary at or after each k D
+                keep = numpy.unique(numpy.searchsorted(t, numpy.arange(0, t[-1] + 1e-12, decim) - 1e-9 * decim))
+                keep = keep[keep < len(t)]
+                t = t[keep]
             steps = summary_steps(r)
-            if steps and len(t) < 0.9 * steps:
+            if steps and len(t) < 0.9 * steps and decim == 0:
                 print("pressure_noise.py: %s: %d samples for %d steps: a step-to-step alternation is aliased "
                       "(lag1, noise and the peaks carry the sampled steps' bias); sample every step with "
                       "--set time.output_interval=0" % (r, len(t), steps), file=sys.stderr)
@@ -112,7 +125,7 @@ def main(argv):
                 ty = ty.decode() if isinstance(ty, bytes) else str(ty)
                 if ty != "pressure" or (only and name != only):
                     continue
-                dt, rows, hf, lag1 = stats(t, d[:], period, window)
+                dt, rows, hf, lag1 = stats(t, d[:][keep], period, window)
                 for k, (c, pk, win, ratio, noise, spikes) in enumerate(rows):
                     print("| %s | %s | %d | %.0f | %.0f | %.2f | %.1f | %d | %s | %s | %s |" % (
                         r, name, c, pk, win, ratio, noise, spikes, "%.1f" % hf if k == 0 else "",

@@ -422,6 +422,12 @@ echo "$out" | awk -F'|' '$3 ~ /P/ && $2 ~ /pn_alt/ && $4 == " 1 " { ok = ($7 > 1
     $3 ~ /P/ && $2 ~ /pn_smooth/ && $4 == " 1 " { sm = ($8 < 1 && $11 > 0.5 && $10 < 1) } END { exit !(ok && sm) }' &&
     ok "pressure_noise.py: an odd-even alternation reads lag1 < -0.9, noise 20 %, ratio 1.2; a smooth wave none" ||
     ko "pressure_noise.py on synthetic records" "$out"
+# --decimate: read at an interval of two samples, the alternation is sampled at one parity and
+# reads a steady 1,200 Pa (the bias a 1 ms record of a per-step alternation carries)
+out=$(/usr/bin/python3 scripts/pressure_noise.py --decimate 0.004 "$TMP/pn_alt" 2>&1)
+echo "$out" | awk -F'|' '$3 ~ /P/ && $4 == " 1 " { ok = ($6 == " 1200 " && $8 + 0 < 0.01) } END { exit !ok }' &&
+    ok "pressure_noise.py --decimate: the alternation read every second sample is a steady 1,200 Pa" ||
+    ko "pressure_noise.py --decimate" "$out"
 
 # ---- study_report.py's vibration decay on synthetic records: a 15 Hz ringing that an impact
 # at P starts and that decays in 30 ms reads "decays" after each of the three impacts; the same
