@@ -10,9 +10,21 @@ check() { # name condition-command...
 }
 # h5same A B: two HDF5 files hold the same data (h5diff, data only).  h5diff exits 0 on objects
 # it cannot compare (a dataset of another length: a probe record with a sample more), and says
-# so only with -c: such a pair is a difference here.
+# so only with -c: such a pair is a difference here.  Empty datasets (a structure-only scene's
+# particles) are "not comparable" to h5diff as well: then the datasets' shapes are compared.
 h5same() {
-    out=$(h5diff -q -c "$1" "$2" 2>&1) && ! printf '%s' "$out" | grep -q "Not comparable"
+    out=$(h5diff -q -c "$1" "$2" 2>&1) || return 1
+    printf '%s\n' "$out" | grep "Not comparable" | grep -qv "is an empty dataset" && return 1
+    printf '%s' "$out" | grep -q "is an empty dataset" || return 0
+    /usr/bin/python3 - "$1" "$2" <<'EOF'
+import sys, h5py
+def shapes(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: out.__setitem__(n, o.shape) if isinstance(o, h5py.Dataset) else None)
+    return out
+sys.exit(shapes(sys.argv[1]) != shapes(sys.argv[2]))
+EOF
 }
 # differ dirA dirB: prints why two run folders differ and succeeds, or fails when they are the
 # same: every snapshot and probes.h5 equal by h5diff (data only), no gaps, no extra files, and
