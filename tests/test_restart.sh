@@ -59,8 +59,8 @@ awk -F' = ' -v w1="$w1" '{ v[$1] = $2 } END { prev = v["wall_s"] - v["wall_s_thi
 run "$TMP/db0_ref" "$TMP/db.h5" $DB --set time.output_interval=0 &&
     run "$TMP/db0_r" "$TMP/db.h5" $DB --set time.output_interval=0 --set time.end=0.025 && resume "$TMP/db0_r" --set time.end=0.05 &&
     same "dam break, a sample at every step: stopped and resumed = uninterrupted" "$TMP/db0_ref" "$TMP/db0_r"
-# (the resumed run too: a checkpoint follows its step boundary's sample, which the resumed run
-# must not take again; a checkpoint every 7 steps, not at the stop only)
+# (the resumed runs too: a checkpoint follows its step boundary's sample, which the resumed run
+# must not take again; the second run also writes checkpoints every 7 steps before the stop)
 run "$TMP/db0_k" "$TMP/db.h5" $DB --set time.output_interval=0 --set time.checkpoint_steps=7 --set time.end=0.025 &&
     resume "$TMP/db0_k" --set time.end=0.05
 /usr/bin/python3 - "$TMP/db0_ref" "$TMP/db0_r" "$TMP/db0_k" <<'EOF'
