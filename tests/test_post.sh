@@ -429,6 +429,31 @@ echo "$out" | awk -F'|' '$3 ~ /P/ && $4 == " 1 " { ok = ($6 == " 1200 " && $8 + 
     ok "pressure_noise.py --decimate: the alternation read every second sample is a steady 1,200 Pa" ||
     ko "pressure_noise.py --decimate" "$out"
 
+# ---- scripts/p_ensemble.py on synthetic records: a 30 ms plateau in cycles 3 and 4 of height
+# 990 / 1000 / 1010 Pa (case a) and 1090 / 1100 / 1110 Pa (case b) reads its height at every
+# window up to 20 ms, 1000 +- 10 against 1100 +- 10, +10 % at 12.2 standard errors
+/usr/bin/python3 - "$TMP" <<'PY'
+import os, sys, h5py, numpy
+T = 1.6312
+t = numpy.arange(0, 4 * T + 1e-9, 0.0005)
+for name, hs in (("ea", (990, 1000, 1010)), ("eb", (1090, 1100, 1110))):
+    for k, h in enumerate(hs):
+        v = numpy.zeros(len(t))
+        for c in (3, 4):
+            v[(t >= (c - 0.5) * T) & (t < (c - 0.5) * T + 0.03)] = h
+        os.makedirs("%s/%s%d" % (sys.argv[1], name, k), exist_ok=True)
+        with h5py.File("%s/%s%d/probes.h5" % (sys.argv[1], name, k), "w") as f:
+            f["time"] = t
+            d = f.create_dataset("probes/P", data=v)
+            d.attrs["type"] = "pressure"
+PY
+out=$(/usr/bin/python3 scripts/p_ensemble.py --windows 0.005,0.01,0.02 --case a "$TMP"/ea0 "$TMP"/ea1 "$TMP"/ea2 --case b "$TMP"/eb0 "$TMP"/eb1 "$TMP"/eb2 2>&1)
+echo "$out" | grep -q "^| 10 ms | 1000 +- 10 | 1100 +- 10 | +10 % (12.2 SE) |$" && echo "$out" | grep -q "^| 20 ms | 1000 +- 10 | 1100 +- 10 |" &&
+    /usr/bin/python3 scripts/p_ensemble.py --case a >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "^| 10 ms | 1000 +- 10 | 1100 +- 10 | +10 % (12.2 SE) |$" &&
+    ok "p_ensemble.py: plateaus of 1000 +- 10 and 1100 +- 10 Pa read +10 % at 12.2 standard errors; a case without runs exits 2" ||
+    ko "p_ensemble.py on synthetic records" "rc $rc: $out"
+
 # ---- study_report.py's vibration decay on synthetic records: a 15 Hz ringing that an impact
 # at P starts and that decays in 30 ms reads "decays" after each of the three impacts; the same
 # ringing without decay after none
