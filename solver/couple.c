@@ -682,9 +682,11 @@ int couple_nfactor(const couple *cp, int k)
     return plate_nfactor(cp->p[k].pl);
 }
 
-long couple_membrane_iterations(const couple *cp, int k)
+void couple_membrane_counts(const couple *cp, int k, long *factorizations, long *terms, long *fallbacks)
 {
-    return plate_membrane_iterations(cp->p[k].pl);
+    *factorizations = plate_membrane_factorizations(cp->p[k].pl);
+    *terms = plate_membrane_terms(cp->p[k].pl);
+    *fallbacks = plate_membrane_fallbacks(cp->p[k].pl);
 }
 
 const model_structure *couple_model_structure(const couple *cp, int k)

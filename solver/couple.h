@@ -97,8 +97,9 @@ mf_status couple_step(couple *cp, const mps_sys *s, const motion *mo, double t_n
                       mf_err *e);
 /* Keff factorisations of plate k so far (1, plus one per change of an adaptive step). */
 int couple_nfactor(const couple *cp, int k);
-/* Membrane tension's Newton iterations of plate k so far (0 without membrane; plate.h). */
-long couple_membrane_iterations(const couple *cp, int k);
+/* Membrane tension of plate k so far (all 0 without membrane; plate.h): factorizations,
+ * series terms, steps that fell back to Newton with refactoring. */
+void couple_membrane_counts(const couple *cp, int k, long *factorizations, long *terms, long *fallbacks);
 
 /* Deflection (m, along the outward normal) of model structure sidx at tank-frame point X (bilinear /
  * linear in the element holding it), for displacement probes. */

@@ -34,6 +34,9 @@
 #define EIG_MAXIT 10000
 #define MEM_TOL 1e-10  /* membrane tension: relative residual that ends Newton (its noise floor: ~1e-11) */
 #define MEM_MAXIT 100
+#define SER_MAX 20     /* membrane step: most terms of the Neumann series before refactoring */
+#define SER_TOL 1e-12  /* its last term against the deflection, inf-norm (Newton: MEM_TOL on c) */
+#define SER_RATIO 0.25 /* a term ratio above this: the series needs over SER_MAX terms, refactor */
 
 struct plate {
     plate_desc d;
@@ -61,9 +64,12 @@ struct plate {
     cholmod_sparse *Keff;     /* kept: each step factors Keff + c G (membrane_step) */
     cholmod_factor *LN;       /* factor of that matrix (or of K + N G for statics) */
     cholmod_dense *Z;         /* Newton's derivative solve */
+    double *ser, *gser;       /* [(SER_MAX + 1) nfree] the step's series terms u_k and G u_k */
     double ea2l;              /* E t / (1 - nu^2) / (2 A), A = lu (beams) or lu lv: N = ea2l y'G y */
     double N;                 /* axial force of the current state, N/m */
-    long nl_iter;             /* Newton iterations (refactorizations) so far */
+    long nl_iter;             /* factorizations of K + N G or Keff + c G so far */
+    long nl_terms;            /* series terms (solves) of the membrane steps so far */
+    long nl_fallback;         /* membrane steps whose series did not converge (refactored) */
 };
 
 double plate_rigidity(const plate_desc *d)
@@ -416,6 +422,36 @@ static double quad_form(const cholmod_sparse *A, const double *x)
     return s;
 }
 
+/* y = A x for a symmetric matrix stored as its upper triangle (raw arrays, column order). */
+static void sym_mult(const cholmod_sparse *A, const double *x, double *y)
+{
+    const int *Ap = A->p, *Ai = A->i;
+    const double *Ax = A->x;
+    memset(y, 0, A->nrow * sizeof *y);
+    for (size_t j = 0; j < A->ncol; j++)
+        for (int k = Ap[j]; k < Ap[j + 1]; k++) {
+            y[Ai[k]] += Ax[k] * x[j];
+            if (Ai[k] != (int)j)
+                y[j] += Ax[k] * x[Ai[k]];
+        }
+}
+
+static double dot(const double *x, const double *y, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += x[i] * y[i];
+    return s;
+}
+
+static double norm_inf(const double *x, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s = fmax(s, fabs(x[i]));
+    return s;
+}
+
 /* Free-dof entries of a full dof vector. */
 static void gather(const plate *p, const double *full, double *red)
 {
@@ -505,26 +541,23 @@ static mf_status membrane_static(plate *p, mf_err *e)
 /* A time step: Keff y1 + f = p->b with the energy-consistent membrane force (Simo & Tarnow
  * 1992) f = (N0 + N1)/2 G (y0 + y1)/2, so that f'(y1 - y0) is exactly the change of the
  * stretching energy N^2 / (4 ea2l).  With c = (N0 + N1)/4 and z = y0 + y1 the system is
- * (Keff + c G) z = p->b + Keff y0, and c solves h(c) = c - (N0 + g(c))/4 = 0, g(c) =
- * ea2l y1'G y1.  h(N0/4) <= 0; Newton with h' = 1 + ea2l/2 (G y1)'(Keff + c G)^-1 G z, in a
- * bracket that the fixed-point iterate (N0 + g)/4 extends until h > 0 is found.  y1 ends in
- * p->X. */
-static mf_status membrane_step(plate *p, mf_err *e)
+ * (Keff + c G) z = r, r = p->b + Keff y0, and c solves h(c) = c - (N0 + g(c))/4 = 0, g(c) =
+ * ea2l y1'G y1.  On entry p->b holds r and p->u2 holds G y0; y1 ends in p->X. */
+
+/* The step by Newton on c, refactoring Keff + c G at every iteration: h(N0/4) <= 0; h' =
+ * 1 + ea2l/2 (G y1)'(Keff + c G)^-1 G z, in a bracket that the fixed-point iterate (N0 + g)/4
+ * extends until h > 0 is found.  The fallback of membrane_series. */
+static mf_status membrane_newton(plate *p, mf_err *e)
 {
     int n = p->nfree;
     double *y0 = p->y, *gz = p->u1->x, *gy0 = p->u2->x, N0 = p->N;
-    memcpy(gz, y0, (size_t)n * sizeof *gz);
-    MF_CHECK(e, mult_add(p, p->Keff, p->u1, p->b, e)); /* b + Keff y0 */
-    memset(gy0, 0, (size_t)n * sizeof *gy0);
-    MF_CHECK(e, mult_add(p, p->G, p->u1, p->u2, e)); /* G y0, kept in u2 */
     double lo = 0.25 * N0, hi = INFINITY, c = 0.5 * N0, h = 0.0;
     for (int it = 0; it < MEM_MAXIT; it++) {
         MF_CHECK(e, membrane_factor(p, p->Keff, c, p->d.dim == 3 ? "Keff + N G (plate step)" : "Keff + N G (beam step)", e));
         MF_CHECK(e, solve(p, p->LN, e));
         p->nl_iter++;
         double *z = p->X->x;
-        memset(gz, 0, (size_t)n * sizeof *gz);
-        MF_CHECK(e, mult_add(p, p->G, p->X, p->u1, e)); /* G z */
+        sym_mult(p->G, z, gz); /* G z */
         double g = 0.0;
         for (int i = 0; i < n; i++)
             g += (z[i] - y0[i]) * (gz[i] - gy0[i]);
@@ -548,6 +581,122 @@ static mf_status membrane_step(plate *p, mf_err *e)
     }
     return MF_ERR(e, MF_ENUM, "%s step: the membrane tension did not converge in %d Newton iterations "
                   "(N = %.6g N/m, residual %.3g)", p->d.dim == 3 ? "plate" : "beam", MEM_MAXIT, 4.0 * c - N0, h);
+}
+
+/* g(D) / ea2l = sum_m q_m (-D)^m, m <= mmax, and its derivative in D. */
+static void series_poly(const double *q, int mmax, double D, double *g, double *dg)
+{
+    double s = q[0], ds = 0.0, pw = 1.0; /* pw = (-D)^(m-1) */
+    for (int m = 1; m <= mmax; m++) {
+        ds -= m * q[m] * pw;
+        pw *= -D;
+        s += q[m] * pw;
+    }
+    *g = s, *dg = ds;
+}
+
+/* The step without a refactorization when it can: A = Keff + cf G, factored as L (Keff's own
+ * factor for cf = 0; or Keff + N0/2 G), then (A + D G)^-1 = sum_k (-D A^-1 G)^k A^-1 (Neumann),
+ * so y1(cf + D) = sum_k (-D)^k u_k with u_0 = A^-1 r - y0, u_1 = A^-1 G (u_0 + y0), u_(k+1) =
+ * A^-1 G u_k, one solve a term, and g(D) = ea2l y1'G y1 is the polynomial whose coefficients
+ * are the Gram products u_j'G u_k.  Newton on the scalar h(D) = cf + D - (N0 + g(D))/4 (in the
+ * bracket c >= N0/4, from c = N0/2) then needs no further solve.  Terms are added until the
+ * last one, at the root, is below SER_TOL of the larger of |y0| and |u_0|.  A function of the
+ * state alone (y, v, a, N(y)) and of dt, so restarts stay bitwise.  *done = 0 when the series
+ * converges too slowly (a term ratio above SER_RATIO, SER_MAX terms, or Newton on h failing). */
+static mf_status membrane_series(plate *p, cholmod_factor *L, double cf, int *done, mf_err *e)
+{
+    int n = p->nfree;
+    double N0 = p->N, *gy0 = p->u2->x, *rhs = p->u1->x;
+    *done = 0;
+    if (!p->ser) {
+        p->ser = mf_calloc(e, (size_t)(SER_MAX + 1) * (size_t)n, sizeof *p->ser, "membrane series");
+        p->gser = mf_calloc(e, (size_t)(SER_MAX + 1) * (size_t)n, sizeof *p->gser, "membrane series products");
+        if (!p->ser || !p->gser)
+            return mf_err_frame(e, __FILE__, __LINE__, __func__);
+    }
+    MF_CHECK(e, solve(p, L, e)); /* A^-1 r */
+    double q[2 * SER_MAX + 1] = {0.0}, unorm[SER_MAX + 1], D = 0.5 * N0 - cf, ynorm = norm_inf(p->y, n);
+    for (int K = 0; K <= SER_MAX; K++) {
+        double *u = p->ser + (size_t)K * n, *gu = p->gser + (size_t)K * n;
+        if (K == 0) {
+            const double *x = p->X->x;
+            for (int i = 0; i < n; i++)
+                u[i] = x[i] - p->y[i];
+        } else {
+            const double *gp = p->gser + (size_t)(K - 1) * n;
+            for (int i = 0; i < n; i++)
+                rhs[i] = gp[i] + (K == 1 ? gy0[i] : 0.0); /* G v_(K-1) */
+            if (!cholmod_solve2(CHOLMOD_A, L, p->u1, NULL, &p->Z, NULL, &p->Y, &p->E, &p->c))
+                return chol_fail(p, "membrane series solve", e);
+            memcpy(u, p->Z->x, (size_t)n * sizeof *u);
+        }
+        p->nl_terms++;
+        sym_mult(p->G, u, gu);
+        for (int j = 0; j <= K; j++)
+            q[j + K] += (j == K ? 1.0 : 2.0) * dot(p->ser + (size_t)j * n, gu, n);
+        unorm[K] = norm_inf(u, n);
+        if (unorm[0] == 0.0 && ynorm == 0.0) { /* no deflection and no load: y1 = 0 */
+            memset(p->X->x, 0, (size_t)n * sizeof(double));
+            *done = 1;
+            return MF_OK;
+        }
+        if (K == 0)
+            continue;
+        /* Newton on h(D) with the polynomial of the terms so far, from the last root */
+        double lo = 0.25 * N0 - cf, hi = INFINITY;
+        int conv = 0;
+        for (int it = 0; it < MEM_MAXIT && !conv; it++) {
+            double g, dg;
+            series_poly(q, 2 * K, D, &g, &dg);
+            g *= p->ea2l, dg *= p->ea2l;
+            double fix = 0.25 * (N0 + g), h = cf + D - fix;
+            if (!isfinite(h))
+                return MF_OK; /* not done */
+            conv = fabs(h) <= MEM_TOL * (cf + D + fix) || (isfinite(hi) && hi - lo <= 1e-15 * fabs(hi));
+            if (!conv)
+                D = bracketed(D, h, 1.0 - 0.25 * dg, fix - cf, &lo, &hi);
+        }
+        if (!conv)
+            return MF_OK;
+        /* the terms' scale: z = y0 + y1 (y1 alone passes through 0 while the plate swings) */
+        double scale = fmax(unorm[0], ynorm);
+        if (K >= 2 && fabs(D) * unorm[K] > SER_RATIO * unorm[K - 1])
+            return MF_OK;
+        if (pow(fabs(D), K) * unorm[K] <= SER_TOL * scale) {
+            double *x = p->X->x, pw = 1.0;
+            memset(x, 0, (size_t)n * sizeof *x);
+            for (int k = 0; k <= K; k++, pw *= -D) {
+                const double *uk = p->ser + (size_t)k * n;
+                for (int i = 0; i < n; i++)
+                    x[i] += pw * uk[i];
+            }
+            *done = 1;
+            return MF_OK;
+        }
+    }
+    return MF_OK;
+}
+
+/* The step: the series on Keff's own factor (no factorization: the membrane's part of the
+ * matrix is small beside the mass term at the steps the fluid takes), else on Keff + N0/2 G
+ * factored, else Newton refactoring at every iteration. */
+static mf_status membrane_step(plate *p, mf_err *e)
+{
+    memcpy(p->u1->x, p->y, (size_t)p->nfree * sizeof(double));
+    MF_CHECK(e, mult_add(p, p->Keff, p->u1, p->b, e)); /* r = b + Keff y0 */
+    sym_mult(p->G, p->y, p->u2->x);                    /* G y0, kept in u2 */
+    int done;
+    MF_CHECK(e, membrane_series(p, p->Leff, 0.0, &done, e));
+    if (done)
+        return MF_OK;
+    MF_CHECK(e, membrane_factor(p, p->Keff, 0.5 * p->N, p->d.dim == 3 ? "Keff + N G (plate step)" : "Keff + N G (beam step)", e));
+    p->nl_iter++;
+    MF_CHECK(e, membrane_series(p, p->LN, 0.5 * p->N, &done, e));
+    if (done)
+        return MF_OK;
+    p->nl_fallback++;
+    return membrane_newton(p, e);
 }
 
 /* ---- public interface ---- */
@@ -651,6 +800,8 @@ void plate_free(plate **pp)
     mf_free(&p->v);
     mf_free(&p->a);
     mf_free(&p->Fp);
+    mf_free(&p->ser);
+    mf_free(&p->gser);
     mf_free(pp);
 }
 
@@ -658,7 +809,9 @@ int plate_nnodes(const plate *p) { return p->nnodes; }
 int plate_ndof(const plate *p) { return p->ndof; }
 int plate_nfactor(const plate *p) { return p->nfactor; }
 double plate_axial_force(const plate *p) { return p->N; }
-long plate_membrane_iterations(const plate *p) { return p->nl_iter; }
+long plate_membrane_factorizations(const plate *p) { return p->nl_iter; }
+long plate_membrane_terms(const plate *p) { return p->nl_terms; }
+long plate_membrane_fallbacks(const plate *p) { return p->nl_fallback; }
 
 void plate_load(const plate *p, const double *fnode, const double *pnode, double *F)
 {

@@ -100,10 +100,14 @@ void plate_moments(const plate *p, double *mu, double *mv, double *muv);
 void plate_energy(const plate *p, double *ekin, double *estrain);
 
 /* Membrane tension: the axial force N (N per metre of width) of the current state, a function
- * of the deflection alone (0 without membrane), and the Newton iterations taken for it so far
- * (each one a numeric refactorization of a beam's banded matrix). */
+ * of the deflection alone (0 without membrane); the numeric factorizations of K + N G or
+ * Keff + c G made for it so far (one a step, plus one a Newton iteration in statics and in the
+ * steps whose series fell back), the series terms of the steps (one solve each) and the steps
+ * that fell back to refactoring at every Newton iteration. */
 double plate_axial_force(const plate *p);
-long plate_membrane_iterations(const plate *p);
+long plate_membrane_factorizations(const plate *p);
+long plate_membrane_terms(const plate *p);
+long plate_membrane_fallbacks(const plate *p);
 
 /* Lowest natural circular frequency omega (rad/s) of K - omega^2 M, by inverse iteration
  * with a Cholesky factor of K to a relative change below 1e-12; with phi != NULL also the

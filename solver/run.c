@@ -499,10 +499,15 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_wmax_m = %.6g\nstructure_%s_energy_J = %.6g\nstructure_%s_factorizations_this_process = %d\n",
                  couple_name(cp, k), couple_wmax(cp, k), couple_name(cp, k), couple_energy(cp, k), couple_name(cp, k),
                  couple_nfactor(cp, k));
-    for (int k = 0; k < npl; k++)
-        if (couple_membrane_iterations(cp, k) > 0)
-            snprintf(extra + strlen(extra), sizeof extra - strlen(extra), "structure_%s_membrane_iterations_this_process = %ld\n",
-                     couple_name(cp, k), couple_membrane_iterations(cp, k));
+    for (int k = 0; k < npl; k++) {
+        long nf, nt, nb;
+        couple_membrane_counts(cp, k, &nf, &nt, &nb);
+        if (nf > 0 || nt > 0)
+            snprintf(extra + strlen(extra), sizeof extra - strlen(extra),
+                     "structure_%s_membrane_factorizations_this_process = %ld\nstructure_%s_membrane_series_terms_this_process = %ld\n"
+                     "structure_%s_membrane_fallbacks_this_process = %ld\n",
+                     couple_name(cp, k), nf, couple_name(cp, k), nt, couple_name(cp, k), nb);
+    }
     if (st && st != MF_EINTR) { /* why the run stopped, one line (newlines folded) */
         size_t n = strlen(extra);
         snprintf(extra + n, sizeof extra - n, "error = %s\n", e->msg);

@@ -993,7 +993,7 @@ static void test_membrane(void)
         mf_err_clear(&e);
         double *q = filled(plate_nnodes(p), 1000.0), ek, es, e1 = 0, emin = INFINITY, emax = 0, eprev = INFINITY;
         int bad = failed(plate_static(p, NULL, q, &e), "membrane plate_static", &e), grew = 0;
-        long it0 = plate_membrane_iterations(p);
+        long f0 = plate_membrane_factorizations(p), t0 = plate_membrane_terms(p), b0 = plate_membrane_fallbacks(p);
         for (int s = 1; !bad && s <= nstep; s++) {
             bad = failed(plate_step(p, NULL, NULL, &e), "membrane plate_step", &e);
             plate_energy(p, &ek, &es);
@@ -1004,17 +1004,22 @@ static void test_membrane(void)
             grew += en > eprev * (1 + 1e-12);
             eprev = en;
         }
-        double its = (double)(plate_membrane_iterations(p) - it0) / nstep;
+        double fac = (double)(plate_membrane_factorizations(p) - f0) / nstep,
+               terms = (double)(plate_membrane_terms(p) - t0) / nstep;
+        long fb = plate_membrane_fallbacks(p) - b0;
         if (!ga) {
             printf("# membrane free vibration, midpoint rule dt = T/50, 50 linear periods: energy within "
-                   "%+.3g / %+.3g of the first step's, %.2f Newton iterations per step\n",
-                   emin / e1 - 1, emax / e1 - 1, its);
-            TL_CHECK(!bad && emax / e1 - 1 < 1e-6 && 1 - emin / e1 < 1e-6,
-                     "membrane free vibration (midpoint rule): energy kept within 1e-6 over 50 periods",
-                     "%+.3g / %+.3g", emin / e1 - 1, emax / e1 - 1);
+                   "%+.3g / %+.3g of the first step's; per step %.2f factorizations, %.2f series terms; %ld fallbacks\n",
+                   emin / e1 - 1, emax / e1 - 1, fac, terms, fb);
+            /* at six thicknesses the tension changes by up to half in a step: the series falls
+             * back to Newton in some steps, so both paths keep the energy here */
+            TL_CHECK(!bad && emax / e1 - 1 < 1e-6 && 1 - emin / e1 < 1e-6 && fb > 0 && fb < nstep,
+                     "membrane free vibration (midpoint rule): energy kept within 1e-6 over 50 periods, series and Newton steps",
+                     "%+.3g / %+.3g, %ld fallbacks", emin / e1 - 1, emax / e1 - 1, fb);
         } else {
             printf("# membrane free vibration, generalized-alpha 0.5, dt = 20 T: energy %.3g of the first "
-                   "step's after %d steps, %d rises; %.2f Newton iterations per step\n", eprev / e1, nstep, grew, its);
+                   "step's after %d steps, %d rises; per step %.2f factorizations, %.2f series terms; %ld fallbacks\n",
+                   eprev / e1, nstep, grew, fac, terms, fb);
             TL_CHECK(!bad && grew == 0 && eprev < e1, "membrane at dt = 20 T (generalized-alpha): energy never rises",
                      "%d rises, end %.3g", grew, eprev / e1);
         }
@@ -1123,6 +1128,7 @@ static void test_membrane_plate(void)
         int bad = failed(plate_static(p, NULL, q, &e), "membrane plate_static (clamped plate)", &e);
         plate_deflection(p, w);
         double w0 = w[centre_node(&d)];
+        long f0 = plate_membrane_factorizations(p), t0 = plate_membrane_terms(p), b0 = plate_membrane_fallbacks(p);
         for (int s = 1; !bad && s <= 400; s++) {
             bad = failed(plate_step(p, NULL, NULL, &e), "membrane plate_step (plate)", &e);
             plate_energy(p, &ek, &es);
@@ -1131,12 +1137,16 @@ static void test_membrane_plate(void)
                 e1 = en;
             emin = fmin(emin, en), emax = fmax(emax, en);
         }
+        long nf = plate_membrane_factorizations(p) - f0, nt = plate_membrane_terms(p) - t0, nb = plate_membrane_fallbacks(p) - b0;
         printf("# Berger plate free vibration (clamped 0.3 m square, %.2f thicknesses, midpoint rule dt = T/40, 10 "
-               "linear periods): energy within %+.3g / %+.3g of the first step's, N at the end %.4g N/m\n",
-               w0 / d.thickness, emin / e1 - 1, emax / e1 - 1, plate_axial_force(p));
+               "linear periods): energy within %+.3g / %+.3g of the first step's, N at the end %.4g N/m; "
+               "per step %.2f factorizations, %.2f series terms; %ld fallbacks\n",
+               w0 / d.thickness, emin / e1 - 1, emax / e1 - 1, plate_axial_force(p), nf / 400.0, nt / 400.0, nb);
         TL_CHECK(!bad && w0 > 2 * d.thickness && emax / e1 - 1 < 1e-6 && 1 - emin / e1 < 1e-6,
                  "Berger plate free vibration (midpoint rule): energy kept within 1e-6 over 10 periods",
                  "w0 %.3g m, %+.3g / %+.3g", w0, emin / e1 - 1, emax / e1 - 1);
+        TL_CHECK(!bad && nf == 0 && nb == 0 && nt > 0, "Berger plate steps at dt = T/40: the series on Keff's factor, no refactorization",
+                 "%ld factorizations, %ld fallbacks", nf, nb);
         free(q);
         free(w);
         plate_free(&p);
