@@ -170,6 +170,17 @@ $S "$TMP/fs.h5" -o "$TMP/ghalf" -q -t 1 $G --set time.end=0.02 2>/dev/null &&
     same "generalized-alpha coupled: stopped and resumed = uninterrupted" "$TMP/gref" "$TMP/ghalf" ||
     ko "generalized-alpha coupled: stopped and resumed" "$(cat "$TMP/ghalf.err")"
 
+# the same with the membrane on a softer beam (E = 20 MPa): each step is the series on Keff's
+# factor (solver/PLATE.md), which the resumed run rebuilds at each change of dt
+$BIN/mpsfem-pre $C -o "$TMP/fm.h5" -q --set structure.right.membrane=yes --set structure.right.youngs_modulus=2e7
+$S "$TMP/fm.h5" -o "$TMP/mref" -q -t 1 $G 2>"$TMP/mref.err" || ko "membrane coupled run" "$(cat "$TMP/mref.err")"
+nt=$(awk -F' = ' '$1 == "structure_right_membrane_series_terms_this_process" { print $2 }' "$TMP/mref/summary.txt")
+nf=$(awk -F' = ' '$1 == "structure_right_factorizations_this_process" { print $2 }' "$TMP/mref/summary.txt")
+$S "$TMP/fm.h5" -o "$TMP/mhalf" -q -t 1 $G --set time.end=0.02 2>/dev/null &&
+    $S --resume "$TMP/mhalf" -q -t 1 --set time.end=0.04 2>"$TMP/mhalf.err" && [ "${nt:-0}" -gt 0 ] && [ "${nf:-0}" -gt 1 ] &&
+    same "membrane coupled (adaptive, generalized-alpha, $nt series terms, Keff factored $nf times): stopped and resumed = uninterrupted" "$TMP/mref" "$TMP/mhalf" ||
+    ko "membrane coupled: stopped and resumed" "terms ${nt:-none}, factorizations ${nf:-none}: $(cat "$TMP/mhalf.err")"
+
 # the walls' chatter at the large step (docs/results.md, "Numerical damping of the walls'
 # chatter"): the 3-D tank at E = 80 MPa, l0 = 0.02 m, the large-step scheme at its coupled cap of
 # 1e-3 s, 0.1-0.4 s of the ramp.  The paper's dt = 1e-4 s run moves no node faster than
