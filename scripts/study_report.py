@@ -39,6 +39,22 @@ def spec_value(path, section, key):
     return None
 
 
+def linear_beyond_thickness(spec_path, summary):
+    """a note when a linear (membrane = no) wall's largest deflection exceeds its thickness, where
+    the linear plate overstates it (docs/results.md, "Berger's membrane in the 3-D walls"); None
+    otherwise"""
+    E, t = spec_value(spec_path, "structure", "youngs_modulus"), spec_value(spec_path, "structure", "thickness")
+    if not E or not t or spec_value(spec_path, "structure", "membrane") == "yes":
+        return None
+    w = [float(v) for k, v in summary.items() if k.startswith("structure_") and k.endswith("_wmax_m")]
+    if not w or not max(w) > float(t):
+        return None
+    return ("the linear walls deflect by up to %.1f thicknesses (%.3g mm on %.3g mm), where a linear plate "
+            "overstates the deflection: at 20 MPa Berger's walls deflect 24-37 %% less in the impact cycles "
+            "(docs/results.md, \"Berger's membrane in the 3-D walls\"); PRE_SET=\"--set structure.NAME.membrane=yes\" "
+            "for each wall runs them" % (max(w) / float(t), 1e3 * max(w), 1e3 * float(t)))
+
+
 def cycles(path):
     if not os.path.exists(path):
         return [], []
@@ -178,6 +194,7 @@ def main(argv):
     info = {}
     stopped = []
     presets = []
+    notes = []
     for c in cases:
         s = kv(os.path.join(sdir, c, "run", "summary.txt"))
         sp = os.path.join(sdir, c, "run", "spec.txt")
@@ -212,7 +229,12 @@ def main(argv):
             names = names[:k] + ["P 10 ms peak Pa"] + names[k:]
             rows = [r[:k + 1] + [wp[j]] + r[k + 1:] for j, r in enumerate(rows)]
         info[c] = (dim, E, names, rows)
+        note = linear_beyond_thickness(sp, s)
+        if note:
+            notes.append((c, note))
     print()
+    for c, note in notes:
+        print("**%s**: %s.\n" % (c, note))
     for c, flags in presets:
         print("`%s` was preprocessed with `PRE_SET`: `%s`\n" % (c, flags))
     for c, t, why in stopped:

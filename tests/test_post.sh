@@ -500,6 +500,22 @@ print(' '.join('%.1f' % p for p in s.window_peaks(sys.argv[1] + '/wp.csv', 1.631
     ok "study_report.py: a single 10 kPa sample on 1 kPa reads 2,000 Pa as the cycle's 10 ms peak" ||
     ko "study_report.py 10 ms peaks on a synthetic record" "$out"
 
+# ---- study_report.py's note on linear walls beyond their thickness: 9.4 mm on 4 mm reads 2.4
+# thicknesses; the same with membrane = yes, or at 3 mm, no note
+mkdir -p "$TMP/lb"
+printf '[case]\ndim = 3\n[structure left]\nthickness = 0.004  # m\nyoungs_modulus = 20e6\n' > "$TMP/lb/lin.txt"
+printf '[structure left]\nthickness = 0.004\nyoungs_modulus = 20e6\nmembrane = yes\n' > "$TMP/lb/mem.txt"
+out=$(cd scripts && /usr/bin/python3 -c "
+import study_report as s, sys
+d = sys.argv[1]
+print(s.linear_beyond_thickness(d + '/lin.txt', {'structure_left_wmax_m': '0.0094', 'structure_right_wmax_m': '0.009'}))
+print(s.linear_beyond_thickness(d + '/mem.txt', {'structure_left_wmax_m': '0.0094'}))
+print(s.linear_beyond_thickness(d + '/lin.txt', {'structure_left_wmax_m': '0.003'}))" "$TMP/lb" 2>&1)
+echo "$out" | sed -n 1p | grep -q "^the linear walls deflect by up to 2.4 thicknesses (9.4 mm on 4 mm)" &&
+    [ "$(echo "$out" | sed -n 2,3p | tr '\n' ' ')" = "None None " ] &&
+    ok "study_report.py: linear walls at 2.4 thicknesses get the membrane note; membrane walls and 0.75 thicknesses none" ||
+    ko "study_report.py note on linear walls beyond their thickness" "$out"
+
 # ---- study_report.py's window sweep on unevenly spaced samples: 1 kPa with a 4 kPa pulse (4 ms
 # plateau, 0.25 ms ramps) once in each of three cycles, sampled every 1 ms and every 0.05 ms
 # within 10 ms of the pulse (as the adaptive step samples an impact more densely).  Exact for
