@@ -142,35 +142,48 @@ fi
 
 # SIGKILL at random moments (checkpoint every 3 steps: many kills land in a write), then once
 # more during the resumed run; every kill must hit a live run, the first one after at least
-# one checkpoint, and every resume must succeed and end identical
-bad=0 kills=0 notes=""
+# one checkpoint, and every resume must succeed and end identical.  A first kill that lands
+# after the run's last checkpoint (the run's steps done, its outputs being written: on a loaded
+# machine the run can be faster than the reference was) leaves the resumed run nothing to
+# interrupt; the trial is then taken again with the first kill earlier (at 0.6 times the
+# delay, twice at most), so that every trial still makes two kills of live runs.
+bad=0 kills=0 notes="" retried=0
 for i in $(seq 1 20); do
     d="$TMP/kill$i"
     f1=$(awk -v i=$i 'BEGIN { srand(i); printf "%.3f", 0.15 + 0.75 * rand() }')
     f2=$(awk -v i=$i 'BEGIN { srand(100 + i); printf "%.3f", 0.05 + 0.4 * rand() }')
-    if ! signal KILL "$f1" "$d" /dev/null $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K || [ $rc -ne 137 ]; then
-        bad=$((bad + 1)) notes="$notes [$i: the first kill did not interrupt a run (exit $rc)]"
-        continue
-    fi
-    if ! ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
-        bad=$((bad + 1)) notes="$notes [$i: killed at $f1 of the run with no checkpoint written yet]"
-        continue
-    fi
-    kills=$((kills + 1))
-    if ! signal KILL "$f2" "" "$d.err" $S --resume "$d" --threads 1 --quiet --set time.end=0.1 || [ $rc -ne 137 ]; then
-        bad=$((bad + 1)) notes="$notes [$i: the second kill did not interrupt the resumed run (exit $rc)]"
-        continue
-    fi
-    kills=$((kills + 1))
-    if ! $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err"; then
-        bad=$((bad + 1)) notes="$notes [$i: resume failed: $(cat "$d.err")]"
-    elif grep -q unusable "$d.err" || ls "$d"/ckpt/*.corrupt >/dev/null 2>&1; then
-        bad=$((bad + 1)) notes="$notes [$i: a checkpoint left by SIGKILL was unusable: $(cat "$d.err")]"
-    elif why=$(differ "$TMP/k_ref" "$d"); then
-        bad=$((bad + 1)) notes="$notes [$i: $why]"
-    fi
+    again=0
+    while :; do
+        if ! signal KILL "$f1" "$d" /dev/null $S "$TMP/db4.h5" -o "$d" --threads 1 --quiet $K || [ $rc -ne 137 ]; then
+            bad=$((bad + 1)) notes="$notes [$i: the first kill did not interrupt a run (exit $rc)]"
+            break
+        fi
+        if ! ls "$d"/ckpt/ckpt_*.h5 >/dev/null 2>&1; then
+            bad=$((bad + 1)) notes="$notes [$i: killed at $f1 of the run with no checkpoint written yet]"
+            break
+        fi
+        if ! signal KILL "$f2" "" "$d.err" $S --resume "$d" --threads 1 --quiet --set time.end=0.1 || [ $rc -ne 137 ]; then
+            if [ $rc -eq 0 ] && [ $again -lt 2 ]; then # nothing left to interrupt: kill earlier
+                again=$((again + 1)) retried=$((retried + 1)) f1=$(awk -v f="$f1" 'BEGIN { printf "%.3f", 0.6 * f }')
+                rm -rf "$d"
+                continue
+            fi
+            bad=$((bad + 1)) notes="$notes [$i: the second kill did not interrupt the resumed run (exit $rc)]"
+            break
+        fi
+        kills=$((kills + 2))
+        if ! $S --resume "$d" --threads 1 --quiet --set time.end=0.1 2>"$d.err"; then
+            bad=$((bad + 1)) notes="$notes [$i: resume failed: $(cat "$d.err")]"
+        elif grep -q unusable "$d.err" || ls "$d"/ckpt/*.corrupt >/dev/null 2>&1; then
+            bad=$((bad + 1)) notes="$notes [$i: a checkpoint left by SIGKILL was unusable: $(cat "$d.err")]"
+        elif why=$(differ "$TMP/k_ref" "$d"); then
+            bad=$((bad + 1)) notes="$notes [$i: $why]"
+        fi
+        break
+    done
     rm -rf "$d"
 done
+echo "# SIGKILL trials taken again with an earlier first kill (nothing left to interrupt): $retried"
 [ $bad -eq 0 ] && [ $kills -eq 40 ] && ok "SIGKILL: 20 trials, 40 kills of live runs, every resume valid and identical" ||
     ko "SIGKILL: 20 trials, 40 kills of live runs, every resume valid and identical" "$kills kills; $bad bad:$notes"
 
