@@ -39,19 +39,18 @@ void probe_sample(const mf_case *c, const mps_sys *s, const motion *mo, double t
         int nh = 0;
         double *h = pr->type == PROBE_WAVE ? malloc(((size_t)s->np + 1) * sizeof *h) : NULL;
         for (int i = 0; i < s->np; i++) {
-            int ty = s->type[i];
-            if (ty != PT_FLUID && ty != PT_WALL)
+            if (s->type[i] != PT_FLUID) /* both estimators read fluid particles only */
                 continue;
             double X[3];
             motion_to_tank(R, d, mo->a, &s->x[3 * i], X);
-            if (pr->type == PROBE_PRESSURE && ty == PT_FLUID) {
+            if (pr->type == PROBE_PRESSURE) {
                 double r2 = 0;
                 for (int a = 0; a < dim; a++)
                     r2 += (X[a] - pos[a]) * (X[a] - pos[a]);
                 double w = kernel_w(sqrt(r2), pr->radius);
                 sw += w;
                 swp += w * mps_acting_pressure(s, i);
-            } else if (ty == PT_FLUID) {
+            } else {
                 double h2 = (X[0] - pos[0]) * (X[0] - pos[0]);
                 if (dim == 3)
                     h2 += (X[2] - pos[2]) * (X[2] - pos[2]);
