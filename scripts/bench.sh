@@ -4,7 +4,8 @@
 #   QUICK=1      the short matrix (a few minutes on 2 cores; the report says QUICK)
 #   OUT=DIR      where to write (default bench)
 #   THREADS=N    threads of the timed runs (default 2); REPS=N repeats of the short speed rows
-#                (median, default 3)
+#                (median, default 3); TREPS=N pairs of the thread rows (one thread and THREADS
+#                threads alternately, the median ratio; default 5)
 # Scenes: the plate alone; the 2-D hydrostatic column (1 and 2 threads); the rigid 2-D tank
 # under roll (the shipped scheme at dt = 1e-4 s against the large-step scheme, fixed and
 # adaptive, over spacings and with and without the start ramp); the rigid 3-D tank; a coupled
@@ -16,10 +17,11 @@ cd "$(dirname "$0")/.."
 B=bin PY=/usr/bin/python3
 QUICK=${QUICK:-0}
 OUT=${OUT:-bench}
-THREADS=${THREADS:-2} REPS=${REPS:-3}
+THREADS=${THREADS:-2} REPS=${REPS:-3} TREPS=${TREPS:-5}
 T=$(mktemp -d /tmp/mpsfem-bench.XXXXXX); trap 'rm -rf "$T"' EXIT
 mkdir -p "$OUT"
 CSV=$OUT/results.csv
+echo "name,particles,threads,pairs,ratio_median,ratio_min,ratio_max,wall_1thread_median_s,wall_threads_median_s" >"$OUT/threads.csv"
 PERIOD=1.6312
 # the large-step scheme (docs/method.md section 1.6): gamma from the relaxation time, shifting
 LS2=$(sh scripts/large_step.sh pre 2) LS3=$(sh scripts/large_step.sh pre 3)
@@ -56,6 +58,39 @@ run() {
     done
     echo "$row,,,,,,$reps,$(key "$d" steps_redone),$(key "$d" steps_over_accept)" >>"$CSV"
     echo "$(key "$d" status)  $w s  $(key "$d" steps) steps  $(key "$d" wall_corrections) corrections" >&2
+}
+# pair NAME SCENE DIM L0 REPS MODEL solver-sets...: threads, measured on a shared machine: one
+# thread and THREADS threads alternately, REPS times, so that both see the same load; appends the
+# rows NAME-1thread and NAME-<THREADS>threads (median wall times) and to OUT/threads.csv the
+# median, smallest and largest ratio of the REPS pairs
+pair() {
+    name=$1 scene=$2 dim=$3 l0=$4 reps=$5 mdl=$6; shift 6
+    printf 'bench: %-34s ' "$name (threads)" >&2
+    : >"$T/p1"; : >"$T/pN"; : >"$T/pr"
+    for r in $(seq "$reps"); do
+        for th in 1 "$THREADS"; do
+            rm -rf "$T/r_$name-$th"
+            $B/mpsfem-solver "$T/$mdl.h5" -o "$T/r_$name-$th" --threads "$th" --quiet "$@" 2>"$T/err" || true
+            [ -f "$T/r_$name-$th/summary.txt" ] || { echo "no summary: $(cat "$T/err")" >&2; return 0; }
+        done
+        w1=$(key "$T/r_$name-1" wall_s) wN=$(key "$T/r_$name-$THREADS" wall_s)
+        echo "$w1" >>"$T/p1"; echo "$wN" >>"$T/pN"
+        awk -v a="$w1" -v b="$wN" 'BEGIN { printf "%.4f\n", a / b }' >>"$T/pr"
+    done
+    for th in 1 "$THREADS"; do
+        d=$T/r_$name-$th
+        [ "$th" = 1 ] && { w=$(median <"$T/p1"); n=$name-1thread; } || { w=$(median <"$T/pN"); n=$name-${th}threads; }
+        row="$n,$scene,$dim,$l0,large,adaptive,tanh,$th,$(key "$d" t_end_s),$(key "$d" status),$w"
+        for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do row="$row,$(key "$d" $k)"; done
+        row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", (w > 0 ? n * s / w : 0) }')"
+        for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
+            time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
+            row="$row,$(key "$d" $k)"
+        done
+        echo "$row,,,,,,$reps,$(key "$d" steps_redone),$(key "$d" steps_over_accept)" >>"$CSV"
+    done
+    echo "$name,$(key "$T/r_$name-1" particles),$THREADS,$reps,$(median <"$T/pr"),$(sort -g "$T/pr" | head -1),$(sort -g "$T/pr" | tail -1),$(median <"$T/p1"),$(median <"$T/pN")" >>"$OUT/threads.csv"
+    echo "median ratio $(median <"$T/pr") over $reps pairs" >&2
 }
 # err NAME REF [probe_error options]: the run's probe errors against run REF, into its row
 err() {
@@ -120,8 +155,8 @@ model t3l_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3
 run $base-shipped-dt1e-4 tank3d 3 $l0 shipped fixed:1e-4 tanh "$THREADS" 1 t3s_$l0 --set time.end=$END3 $S0
 run $base-large-adaptive tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 err $base-large-adaptive $base-shipped-dt1e-4
-# thread scaling on a scene big enough to share (the 2-D column is not)
-[ "$THREADS" -gt 1 ] && run $base-large-adaptive-1thread tank3d 3 $l0 large adaptive tanh 1 1 t3l_$l0 --set time.end=$END3 $(large $l0) $S0
+# threads: one and THREADS alternately (the 2-D column is too small to share)
+[ "$THREADS" -gt 1 ] && pair threads-tank3d-l0=0.02 tank3d 3 $l0 "$TREPS" t3l_$l0 --set time.end=$END3 $(large $l0) $S0
 for rl in 4.0 2.1; do
     model t3l_${l0}_rl$rl cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3 --set mps.re_laplacian=$rl
     run $base-large-adaptive-re_lap=$rl tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3l_${l0}_rl$rl --set time.end=$END3 $(large $l0) $S0
@@ -154,7 +189,7 @@ for l0 in $SPN; do
     model t3n_$l0 cases/tank3d_rigid.spec --set fluid.spacing=$l0 $LS3
     run tank3d-scaling-l0=$l0 tank3d 3 $l0 large adaptive tanh "$THREADS" 1 t3n_$l0 --set time.end=0.4 $(large $l0) $S0
 done
-[ "$THREADS" -gt 1 ] && run tank3d-scaling-l0=0.01-1thread tank3d 3 0.01 large adaptive tanh 1 1 t3n_0.01 --set time.end=0.4 $(large 0.01) $S0
+[ "$THREADS" -gt 1 ] && pair threads-tank3d-l0=0.01-0.4s tank3d 3 0.01 "$TREPS" t3n_0.01 --set time.end=0.4 $(large 0.01) $S0
 # and with the paper's 4.0 l0 Laplacian (the particle-steps target of issue 16; not in the slopes)
 model t3n_0.01_rl4.0 cases/tank3d_rigid.spec --set fluid.spacing=0.01 $LS3 --set mps.re_laplacian=4.0
 run tank3d-scaling-l0=0.01-re_lap=4.0 tank3d 3 0.01 large adaptive tanh "$THREADS" 1 t3n_0.01_rl4.0 --set time.end=0.4 $(large 0.01) $S0
