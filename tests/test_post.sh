@@ -429,6 +429,34 @@ echo "$out" | awk -F'|' '$3 ~ /P/ && $4 == " 1 " { ok = ($6 == " 1200 " && $8 + 
     ok "pressure_noise.py --decimate: the alternation read every second sample is a steady 1,200 Pa" ||
     ko "pressure_noise.py --decimate" "$out"
 
+# ---- scripts/wall_spikes.py on synthetic records: a sensor with one sample 10 kPa above a slow
+# wave (its 10 ms mean rises by a tenth of that: ratio 5.7, one event) beside a sensor with the
+# wave alone (ratio 1, no event); against itself every window reads 1.00; bad usage exits 2
+mkdir -p "$TMP/ws"
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys, h5py, numpy
+T = 1.6312
+t = numpy.arange(0, 2 * T + 1e-9, 0.001)
+base = 1000 + 500 * numpy.sin(2 * numpy.pi * t / T)
+spiky = base.copy()
+spiky[2500] += 10000
+with h5py.File(sys.argv[1] + "/ws/probes.h5", "w") as f:
+    f["time"] = t
+    for name, v in (("L1", spiky), ("L2", base)):
+        d = f.create_dataset("probes/" + name, data=v)
+        d.attrs["type"] = "pressure"
+PY
+out=$(/usr/bin/python3 scripts/wall_spikes.py "$TMP/ws" 2>&1)
+echo "$out" | awk -F'|' '$2 ~ /ws/ { ok = ($3 == " 2 " && $5 > 5.5 && $5 < 6.0 && $4 > 3.2 && $4 < 3.5 && $6 == " 1 ") } END { exit !ok }' &&
+    ok "wall_spikes.py: one sample 10 kPa above a wave reads ratio 5.7 and one event, the wave alone none" ||
+    ko "wall_spikes.py on synthetic records" "$out"
+out=$(/usr/bin/python3 scripts/wall_spikes.py --ref "$TMP/ws" "$TMP/ws" 2>&1)
+echo "$out" | grep -q "^| $TMP/ws | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) |" &&
+    ok "wall_spikes.py --ref: a run against itself reads 1.00 at every window" || ko "wall_spikes.py --ref" "$out"
+/usr/bin/python3 scripts/wall_spikes.py --floor 2>/dev/null; rc=$?
+/usr/bin/python3 scripts/wall_spikes.py "$TMP/nonexistent" 2>/dev/null; rc2=$?
+[ $rc = 2 ] && [ $rc2 = 2 ] && ok "wall_spikes.py: bad usage and a missing run exit 2" || ko "wall_spikes.py exit codes" "$rc $rc2"
+
 # ---- scripts/p_ensemble.py on synthetic records: a 30 ms plateau in cycles 3 and 4 of height
 # 990 / 1000 / 1010 Pa (case a) and 1090 / 1100 / 1110 Pa (case b) reads its height at every
 # window up to 20 ms, 1000 +- 10 against 1100 +- 10, +10 % at 12.2 standard errors
