@@ -35,6 +35,18 @@ key() { awk -F' = ' -v k="$2" '$1 == k { print $2 }' "$1/summary.txt"; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 # model NAME SPEC pre-sets...: preprocess once
 model() { n=$1 spec=$2; shift 2; $B/mpsfem-pre "$spec" -o "$T/$n.h5" -q "$@"; }
+# row FIELDS RUNDIR WALL REPS: append to the CSV the row of the run in RUNDIR, its first fields
+# (name to threads) given, its wall time WALL (the median of REPS runs)
+row() {
+    r="$1,$(key "$2" t_end_s),$(key "$2" status),$3"
+    for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do r="$r,$(key "$2" $k)"; done
+    r="$r,$(awk -v n="$(key "$2" particles)" -v s="$(key "$2" steps)" -v w="$3" 'BEGIN { printf "%.4g", (w > 0 ? n * s / w : 0) }')"
+    for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
+        time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
+        r="$r,$(key "$2" $k)"
+    done
+    echo "$r,,,,,,$4,$(key "$2" steps_redone),$(key "$2" steps_over_accept)" >>"$CSV"
+}
 # run NAME SCENE DIM L0 SCHEME DTMODE RAMP THREADS REPS MODEL solver-sets...: solve (REPS times,
 # the median wall time), append a row (errors filled in later by err)
 run() {
@@ -49,20 +61,14 @@ run() {
         key "$T/r_$name" wall_s >>"$T/walls"
     done
     d=$T/r_$name w=$(median <"$T/walls")
-    row="$name,$scene,$dim,$l0,$scheme,$dtm,$ramp,$thr,$(key "$d" t_end_s),$(key "$d" status),$w"
-    for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do row="$row,$(key "$d" $k)"; done
-    row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", (w > 0 ? n * s / w : 0) }')"
-    for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
-        time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
-        row="$row,$(key "$d" $k)"
-    done
-    echo "$row,,,,,,$reps,$(key "$d" steps_redone),$(key "$d" steps_over_accept)" >>"$CSV"
+    row "$name,$scene,$dim,$l0,$scheme,$dtm,$ramp,$thr" "$d" "$w" "$reps"
     echo "$(key "$d" status)  $w s  $(key "$d" steps) steps  $(key "$d" wall_corrections) corrections" >&2
 }
 # pair NAME SCENE DIM L0 REPS MODEL solver-sets...: threads, measured on a shared machine: one
 # thread and THREADS threads alternately, REPS times, so that both see the same load; appends the
 # rows NAME-1thread and NAME-<THREADS>threads (median wall times) and to OUT/threads.csv the
-# median, smallest and largest ratio of the REPS pairs
+# median, smallest and largest ratio of the REPS pairs (the rows name the large-step scheme at its
+# adaptive step with the ramp, the runs it times)
 pair() {
     name=$1 scene=$2 dim=$3 l0=$4 reps=$5 mdl=$6; shift 6
     printf 'bench: %-34s ' "$name (threads)" >&2
@@ -77,18 +83,8 @@ pair() {
         echo "$w1" >>"$T/p1"; echo "$wN" >>"$T/pN"
         awk -v a="$w1" -v b="$wN" 'BEGIN { printf "%.4f\n", a / b }' >>"$T/pr"
     done
-    for th in 1 "$THREADS"; do
-        d=$T/r_$name-$th
-        [ "$th" = 1 ] && { w=$(median <"$T/p1"); n=$name-1thread; } || { w=$(median <"$T/pN"); n=$name-${th}threads; }
-        row="$n,$scene,$dim,$l0,large,adaptive,tanh,$th,$(key "$d" t_end_s),$(key "$d" status),$w"
-        for k in steps dt_min_s dt_max_s ppe_iter_mean particles fluid_particles; do row="$row,$(key "$d" $k)"; done
-        row="$row,$(awk -v n="$(key "$d" particles)" -v s="$(key "$d" steps)" -v w="$w" 'BEGIN { printf "%.4g", (w > 0 ? n * s / w : 0) }')"
-        for k in peak_memory_mb wall_corrections escaped time_neighbours_s time_explicit_s time_density_surface_s \
-            time_ppe_assembly_s time_ppe_solve_s time_correction_s time_coupling_s time_output_s; do
-            row="$row,$(key "$d" $k)"
-        done
-        echo "$row,,,,,,$reps,$(key "$d" steps_redone),$(key "$d" steps_over_accept)" >>"$CSV"
-    done
+    row "$name-1thread,$scene,$dim,$l0,large,adaptive,tanh,1" "$T/r_$name-1" "$(median <"$T/p1")" "$reps"
+    row "$name-${THREADS}threads,$scene,$dim,$l0,large,adaptive,tanh,$THREADS" "$T/r_$name-$THREADS" "$(median <"$T/pN")" "$reps"
     echo "$name,$(key "$T/r_$name-1" particles),$THREADS,$reps,$(median <"$T/pr"),$(sort -g "$T/pr" | head -1),$(sort -g "$T/pr" | tail -1),$(median <"$T/p1"),$(median <"$T/pN")" >>"$OUT/threads.csv"
     echo "median ratio $(median <"$T/pr") over $reps pairs" >&2
 }
