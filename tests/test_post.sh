@@ -453,6 +453,31 @@ echo "$out" | awk -F'|' '$2 ~ /ws/ { ok = ($3 == " 2 " && $5 > 5.5 && $5 < 6.0 &
 out=$(/usr/bin/python3 scripts/wall_spikes.py --ref "$TMP/ws" "$TMP/ws" 2>&1)
 echo "$out" | grep -q "^| $TMP/ws | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) |" &&
     ok "wall_spikes.py --ref: a run against itself reads 1.00 at every window" || ko "wall_spikes.py --ref" "$out"
+# --who: snapshots at the spike's sample and the one before; two fluid particles in the 10 mm
+# sensor, the one at 3 mm from the wall (0.3 l0) carrying 5 kPa, on the free surface before
+/usr/bin/python3 - "$TMP" <<'PY'
+import sys, h5py, numpy
+d = sys.argv[1] + "/ws"
+with open(d + "/spec.txt", "w") as f:
+    f.write("[tank]\nsize = 0.4 0.2\n[fluid]\nspacing = 0.01\n[motion]\ntype = roll\naxis_point = 0.2 0\n"
+            "amplitude = 0\nperiod = 1.6312\nramp = none\n[probe L1]\ntype = pressure\nposition = 0 0.05\n"
+            "radius = 0.01\n")
+t = h5py.File(d + "/probes.h5", "r")["time"][:]
+import os
+os.makedirs(d + "/snap", exist_ok=True)
+for k, (p, surf) in ((2499, (0.0, 1)), (2500, (5000.0, 0))):
+    with h5py.File(d + "/snap/snap_%06d.h5" % k, "w") as g:
+        g.attrs["time"] = numpy.array([t[k]])
+        g["position"] = numpy.array([[0.003, 0.05, 0], [0.006, 0.056, 0], [0.2, 0.05, 0], [-0.005, 0.05, 0]])
+        g["pressure"] = numpy.array([p, 100.0, 0.0, 0.0])
+        g["type"] = numpy.array([0, 0, 0, 1], dtype="i1")
+        g["surface"] = numpy.array([surf, 0, 0, 0], dtype="i1")
+        g["velocity"] = numpy.zeros((4, 3))
+PY
+out=$(/usr/bin/python3 scripts/wall_spikes.py --who "$TMP/ws" --probes '^L1$' 2>&1)
+echo "$out" | grep -q "^| L1 | 2.5000 | 10898 | 1898 | 2 | 1.00 | 0.30 | 1 / 0 |$" && echo "$out" | grep -q "^1 events; .* previous sample in 1$" &&
+    ok "wall_spikes.py --who: the event's two particles, the one carrying it at 0.3 l0 from the wall, on the surface before" ||
+    ko "wall_spikes.py --who" "$out"
 /usr/bin/python3 scripts/wall_spikes.py --floor 2>/dev/null; rc=$?
 /usr/bin/python3 scripts/wall_spikes.py "$TMP/nonexistent" 2>/dev/null; rc2=$?
 [ $rc = 2 ] && [ $rc2 = 2 ] && ok "wall_spikes.py: bad usage and a missing run exit 2" || ko "wall_spikes.py exit codes" "$rc $rc2"
