@@ -259,47 +259,25 @@ void mps_place_walls(mps_sys *s, const motion *mo, double t)
 
 /* ---- ordering and lists ------------------------------------------------------------- */
 
-/* a[k] = a[perm[k]] through tmp, w values a slot; the gather and the copy back are shared by
- * the threads (each slot is written once: the same result for any thread count) */
 static void permute_d(double *a, const int *perm, int np, int w, double *tmp)
 {
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            for (int q = 0; q < w; q++)
-                tmp[(size_t)w * k + q] = a[(size_t)w * perm[k] + q];
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            for (int q = 0; q < w; q++)
-                a[(size_t)w * k + q] = tmp[(size_t)w * k + q];
-    }
+    for (int k = 0; k < np; k++)
+        memcpy(&tmp[(size_t)w * k], &a[(size_t)w * perm[k]], (size_t)w * sizeof *a);
+    memcpy(a, tmp, (size_t)np * (size_t)w * sizeof *a);
 }
 
 static void permute_i(int *a, const int *perm, int np, int *tmp)
 {
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            tmp[k] = a[perm[k]];
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            a[k] = tmp[k];
-    }
+    for (int k = 0; k < np; k++)
+        tmp[k] = a[perm[k]];
+    memcpy(a, tmp, (size_t)np * sizeof *a);
 }
 
 static void permute_c(signed char *a, const int *perm, int np, signed char *tmp)
 {
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            tmp[k] = a[perm[k]];
-#pragma omp for schedule(static)
-        for (int k = 0; k < np; k++)
-            a[k] = tmp[k];
-    }
+    for (int k = 0; k < np; k++)
+        tmp[k] = a[perm[k]];
+    memcpy(a, tmp, (size_t)np);
 }
 
 /* The Verlet lists at positions x (the build positions) and, in the same scan, the short list:
@@ -331,17 +309,13 @@ static mf_status rebuild(mps_sys *s, mf_err *e)
     permute_c(s->type, s->perm, np, (signed char *)tmp);
     permute_c(s->surf, s->perm, np, (signed char *)tmp);
     unsigned char *fluid = (unsigned char *)tmp;
-#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++)
         fluid[i] = s->type[i] == PT_FLUID;
     nbr_near(&s->nl, np, fluid, s->need);
-#pragma omp parallel for schedule(static)
     for (int i = 0; i < np; i++)
         s->need[i] = s->type[i] == PT_FLUID || (s->type[i] == PT_WALL && s->need[i]);
     MF_CHECK(e, build_lists(s, s->x, cutoff, e));
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < 3 * np; i++)
-        s->xb[i] = s->x[i];
+    memcpy(s->xb, s->x, (size_t)np * 3 * sizeof *s->x);
     s->built = 1;
     return MF_OK;
 }
@@ -372,26 +346,6 @@ static void state_arrays(const mps_sys *s, void *a[MPS_SAVED_ARRAYS], size_t n[M
     memcpy(n, len, sizeof len);
 }
 
-/* The arrays a[] to their places in buf, one after the other (to_buf), or back; in pieces of
- * 64 kB shared by the threads (mps_save runs every step of an adaptive run that may take a step
- * again). */
-static void copy_arrays(unsigned char *buf, void *const a[MPS_SAVED_ARRAYS], const size_t n[MPS_SAVED_ARRAYS], int to_buf)
-{
-    enum { PIECE = 1 << 16 };
-#pragma omp parallel
-    for (size_t k = 0, off = 0; k < MPS_SAVED_ARRAYS; off += n[k++]) {
-        long long np = (long long)((n[k] + PIECE - 1) / PIECE);
-#pragma omp for schedule(static) nowait
-        for (long long c = 0; c < np; c++) {
-            size_t o = (size_t)c * PIECE, len = n[k] - o < PIECE ? n[k] - o : PIECE;
-            if (to_buf)
-                memcpy(buf + off + o, (const unsigned char *)a[k] + o, len);
-            else
-                memcpy((unsigned char *)a[k] + o, buf + off + o, len);
-        }
-    }
-}
-
 mf_status mps_save(const mps_sys *s, mps_saved *b, mf_err *e)
 {
     void *a[MPS_SAVED_ARRAYS];
@@ -407,7 +361,8 @@ mf_status mps_save(const mps_sys *s, mps_saved *b, mf_err *e)
         }
         b->len = len;
     }
-    copy_arrays(b->buf, a, n, 1);
+    for (size_t k = 0, off = 0; k < MPS_SAVED_ARRAYS; off += n[k++])
+        memcpy(b->buf + off, a[k], n[k]);
     b->np = s->np, b->nescaped = s->nescaped, b->built = s->built;
     return MF_OK;
 }
@@ -419,7 +374,8 @@ mf_status mps_restore(mps_sys *s, const mps_saved *b, mf_err *e)
     void *a[MPS_SAVED_ARRAYS];
     size_t n[MPS_SAVED_ARRAYS];
     state_arrays(s, a, n);
-    copy_arrays(b->buf, a, n, 0);
+    for (size_t k = 0, off = 0; k < MPS_SAVED_ARRAYS; off += n[k++])
+        memcpy(a[k], b->buf + off, n[k]);
     s->nescaped = b->nescaped;
     s->built = b->built;
     if (b->built) /* rare (a step taken again): always, rather than trust the caller's flag */
@@ -1312,8 +1268,7 @@ mf_status mps_step(mps_sys *s, const motion *mo, double t, double dt, mps_step_s
      * rounding, so a solve counts as short only beyond that */
     stt->ppe_short = s->ppe.n > 0 && stt->ppe_relres > p->ppe_tol * (1 + 1e-12);
     int nsurf = 0;
-    double pm = 0; /* a count and a max: the same for any thread count */
-#pragma omp parallel for schedule(static) reduction(+ : nsurf) reduction(max : pm)
+    double pm = 0;
     for (int i = 0; i < s->np; i++) {
         s->p[i] = s->row[i] >= 0 ? s->sol[s->row[i]] : 0.0;
         nsurf += s->type[i] == PT_FLUID && s->surf[i];

@@ -37,25 +37,15 @@ static int cell_of(const nbr_list *l, const double *x)
 
 mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int *perm, mf_err *e)
 {
-    /* the box (min and max are exact: the same for any thread count) */
-    double lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY, hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2) reduction(| : bad)
-    for (int i = 0; i < np; i++) {
-        const double *p = &x[3 * i];
-        for (int a = 0; a < dim; a++)
-            bad |= !(fabs(p[a]) < 1e6);
-        lo0 = fmin(lo0, p[0]), hi0 = fmax(hi0, p[0]);
-        lo1 = fmin(lo1, p[1]), hi1 = fmax(hi1, p[1]);
-        if (dim == 3)
-            lo2 = fmin(lo2, p[2]), hi2 = fmax(hi2, p[2]);
-    }
-    if (bad)
-        for (int i = 0; i < np; i++)
-            for (int a = 0; a < dim; a++)
-                if (!(fabs(x[3 * i + a]) < 1e6))
-                    return MF_ERR(e, MF_ENUM, "particle slot %d has a non-finite or huge coordinate %g", i, x[3 * i + a]);
-    double lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2};
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < np; i++)
+        for (int a = 0; a < dim; a++) {
+            double v = x[3 * i + a];
+            if (!(fabs(v) < 1e6))
+                return MF_ERR(e, MF_ENUM, "particle slot %d has a non-finite or huge coordinate %g", i, v);
+            lo[a] = v < lo[a] ? v : lo[a];
+            hi[a] = v > hi[a] ? v : hi[a];
+        }
     l->dim = dim;
     l->h = h;
     size_t ncells = 1;
@@ -75,11 +65,10 @@ mf_status nbr_sort(nbr_list *l, int dim, int np, const double *x, double h, int 
         grow((void **)&l->cell, &l->np_cap, (size_t)np + 1, sizeof *l->cell))
         return MF_ERR(e, MF_ENOMEM, "out of memory for the neighbour grid (%zu cells)", ncells);
     memset(l->cell_start, 0, (ncells + 1) * sizeof *l->cell_start);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < np; i++)
+    for (int i = 0; i < np; i++) {
         l->cell[i] = cell_of(l, &x[3 * i]);
-    for (int i = 0; i < np; i++)
         l->cell_start[l->cell[i] + 1]++;
+    }
     for (size_t c = 0; c < ncells; c++)
         l->cell_start[c + 1] += l->cell_start[c];
     /* stable placement: slot = running offset of the cell (serial, deterministic) */
