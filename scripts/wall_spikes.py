@@ -11,6 +11,9 @@ expression, default: all):
            samples beyond both, those less than 1 ms apart counted as one, summed over the
            sensors (a count comparable between steps of any length)
   2/10     the largest 2 ms running mean against the largest 10 ms one, median over the sensors
+  hf       the share of the record's variance above 50 Hz, median over the sensors: from the
+           record's 1 ms means (time-weighted, so steps of any length give the same series;
+           Nyquist 500 Hz), the periodogram of the series less its mean
 
 --ref REF adds a second table: each sensor's largest sample and its largest 0.5, 1, 2, 5 and
 10 ms running means as ratios to REF's at the same sensor, the median and quartiles over the
@@ -76,7 +79,15 @@ def sensor_figures(run, t0, floor, pattern):
             peaks = [float(v[ok].max())] + [float(numpy.nanmax(running_mean(t, v, w)[ok])) for w in WINDOWS]
             ev = numpy.where(ok & (v > 3 * numpy.maximum(m10, 0)) & (v > floor))[0]
             nev = int(len(ev) > 0) + int(numpy.sum(numpy.diff(t[ev]) > 0.001))
-            res[name] = {"nev": nev, "ratio": peaks[0] / peaks[-1] if peaks[-1] > 0 else float("nan"), "w": peaks, "idx": ev,
+            edges = numpy.arange(max(t0, t[0]), t[-1], 0.001)
+            hf = float("nan")
+            if len(edges) > 16:
+                b = numpy.diff(numpy.interp(edges, t, timemean.integral(t, v))) / 0.001
+                x = b - b.mean()
+                pw = numpy.abs(numpy.fft.rfft(x)) ** 2
+                fr = numpy.fft.rfftfreq(len(x), 0.001)
+                hf = 100 * pw[fr > 50].sum() / pw[1:].sum() if pw[1:].sum() > 0 else float("nan")
+            res[name] = {"nev": nev, "hf": hf, "ratio": peaks[0] / peaks[-1] if peaks[-1] > 0 else float("nan"), "w": peaks, "idx": ev,
                          "m10": m10, "v": v}
     return res, t
 
@@ -196,17 +207,18 @@ def main(argv):
     except (OSError, KeyError, ValueError) as e:
         print("wall_spikes.py: %s" % e, file=sys.stderr)
         return 2
-    print("| run | sensors | ratio, median | ratio, largest | events | 2/10, median |")
-    print("|---|---|---|---|---|---|")
+    print("| run | sensors | ratio, median | ratio, largest | events | 2/10, median | hf %, median |")
+    print("|---|---|---|---|---|---|---|")
     for r in runs:
         d = figs[r]
         if not d:
-            print("| %s | 0 | | | | |" % r)
+            print("| %s | 0 | | | | | |" % r)
             continue
         rat = [x["ratio"] for x in d.values()]
         r2 = [x["w"][3] / x["w"][-1] for x in d.values() if x["w"][-1] > 0]
-        print("| %s | %d | %.2f | %.2f | %d | %.2f |" % (r, len(d), numpy.nanmedian(rat), numpy.nanmax(rat),
-                                                      sum(x["nev"] for x in d.values()), numpy.median(r2)))
+        print("| %s | %d | %.2f | %.2f | %d | %.2f | %.1f |" % (
+            r, len(d), numpy.nanmedian(rat), numpy.nanmax(rat), sum(x["nev"] for x in d.values()), numpy.median(r2),
+            numpy.nanmedian([x["hf"] for x in d.values()])))
     if ref:
         R = figs[ref]
         keys = [k for k in R if R[k]["w"][-1] > floor]

@@ -450,6 +450,14 @@ out=$(/usr/bin/python3 scripts/wall_spikes.py "$TMP/ws" 2>&1)
 echo "$out" | awk -F'|' '$2 ~ /ws/ { ok = ($3 == " 2 " && $5 > 5.5 && $5 < 6.0 && $4 > 3.2 && $4 < 3.5 && $6 == " 1 ") } END { exit !ok }' &&
     ok "wall_spikes.py: one sample 10 kPa above a wave reads ratio 5.7 and one event, the wave alone none" ||
     ko "wall_spikes.py on synthetic records" "$out"
+# hf, the share above 50 Hz of the 1 ms means: the wave alone none; the spike, split over two
+# 1 ms means, a nearly flat spectrum, about a tenth of that sensor's variance (measured 13 %)
+out=$(cd scripts && /usr/bin/python3 -c "
+import sys, wall_spikes as w
+d = w.sensor_figures(sys.argv[1], 1.6312, 300, '')[0]
+print('%.2f %.2f' % (d['L1']['hf'], d['L2']['hf']))" "$TMP/ws" 2>&1)
+echo "$out" | awk '{ exit !($1 > 8 && $1 < 18 && $2 < 0.5) }' &&
+    ok "wall_spikes.py: hf reads the spike's flat spectrum, the wave none (L1, L2: $out %)" || ko "wall_spikes.py hf" "$out"
 out=$(/usr/bin/python3 scripts/wall_spikes.py --ref "$TMP/ws" "$TMP/ws" 2>&1)
 echo "$out" | grep -q "^| $TMP/ws | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) | 1.00 (1.00-1.00) |" &&
     ok "wall_spikes.py --ref: a run against itself reads 1.00 at every window" || ko "wall_spikes.py --ref" "$out"
