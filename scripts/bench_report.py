@@ -159,14 +159,14 @@ def main(argv):
     tl = []
     # the tank's thread rows: one thread and N alternately (scripts/bench.sh pair), the median of
     # the pairs' ratios, so that both counts saw the same load of the shared machine
-    what = {"threads-tank3d-l0=0.02": "the rigid 3-D tank at l0 = 0.02 m, one roll period (QUICK: the first 0.4 s)",
+    label = {"threads-tank3d-l0=0.02": "the rigid 3-D tank at l0 = 0.02 m, one roll period (QUICK: the first 0.4 s)",
             "threads-tank3d-l0=0.01-0.4s": "the rigid 3-D tank at l0 = 0.01 m, the first 0.4 s"}
     try:
         with open(os.path.join(out, "threads.csv")) as f:
             for t in csv.DictReader(f):
                 tl.append("- %s (%s particles): %s threads %.2f times faster than 1, the median of %s alternating pairs "
                           "(%.2f-%.2f; medians %.2f s against %.2f s)" % (
-                              what.get(t["name"], t["name"]), t["particles"], t["threads"], float(t["ratio_median"]),
+                              label.get(t["name"], t["name"]), t["particles"], t["threads"], float(t["ratio_median"]),
                               t["pairs"], float(t["ratio_min"]), float(t["ratio_max"]),
                               float(t["wall_threads_median_s"]), float(t["wall_1thread_median_s"])))
     except (OSError, KeyError, ValueError):

@@ -41,17 +41,9 @@ import numpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import timemean  # noqa: E402
+from pressure_noise import running_mean  # noqa: E402
 
 WINDOWS = (0.0005, 0.001, 0.002, 0.005, 0.01)
-
-
-def running_mean(t, v, w):
-    """centred time-weighted running mean over w; NaN where the window leaves the record"""
-    I = timemean.integral(t, v)
-    m = numpy.full(len(v), numpy.nan)
-    k = (t - w / 2 >= t[0]) & (t + w / 2 <= t[-1])
-    m[k] = timemean.mean_over(t, I, t[k] - w / 2, t[k] + w / 2)
-    return m
 
 
 def pressure_probes(f, pattern):
