@@ -103,6 +103,14 @@ $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(B
 	$(Q)$(BIN)/mpsfem-pre $< -o $@ -q --set fluid.spacing=$(call study_spacing,$*) $(call study_sets,$*) \
 	    $(call study_pre_scheme,$*) $(PRE_SET)
 
+# Every run waits for every model (order-only: a rebuilt model of one case reruns only its own
+# run).  Without it a run whose model finished while Make was starting another run could wait
+# for that whole run: GNU Make 4.3 does not look again at a target it passed over in the same scan
+# of its goals (`make -j2 demo` took 85 s instead of 47 s one time in six).  Preprocessing takes
+# seconds, the runs minutes to hours.
+.PHONY: study-models
+study-models: $(foreach c,$(STUDY_CASES),$(STUDY_DIR)/$(c)/model.h5)
+
 # solver: fresh, or --resume when the folder holds a checkpoint of this model (the run's
 # spec.txt holds its step settings, SCHEME's among them: a resume sets only the end and the
 # checkpoint intervals).  The stamp when
@@ -110,7 +118,7 @@ $(STUDY_DIR)/%/model.h5: $$(call study_spec,$$*) $(STUDY_DIR)/%/model.params $(B
 # would stop there again; its summary says why, and the report shows the case as stopped, with
 # what it computed up to there); any other failure (a signal, I/O) leaves no stamp and the next
 # call resumes it.
-$(STUDY_DIR)/%/run.done: $(STUDY_DIR)/%/model.h5 $(STUDY_DIR)/%/run.params $(BIN)/mpsfem-solver
+$(STUDY_DIR)/%/run.done: $(STUDY_DIR)/%/model.h5 $(STUDY_DIR)/%/run.params $(BIN)/mpsfem-solver | study-models
 	$(Q)d=$(@D)/run; set -- --threads $(THREADS) --set time.end=$(call study_end,$*) \
 	    --set time.checkpoint_seconds=$(CKPT_SECONDS) $(if $(CKPT_STEPS),--set time.checkpoint_steps=$(CKPT_STEPS)); \
 	if ls $$d/ckpt/ckpt_*.h5 >/dev/null 2>&1 && [ -f $$d/spec.txt ]; then \

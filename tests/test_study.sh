@@ -59,6 +59,23 @@ study "$TMP/k" >"$TMP/k3.log" 2>&1
 grep -q "running\|resuming\|preprocessing" "$TMP/k3.log" && ko "tiny study: a finished study is not run again" "$(cat "$TMP/k3.log")" ||
     ok "tiny study: a finished study is not run again"
 
+# make -j2: both runs start once every model is built, and run side by side.  The first case's
+# preprocessor is slowed by a wrapper, so that the second case's model is ready first (before,
+# the second run started alone at once; and when the first model finished while Make was starting
+# the other run, GNU Make 4.3, which does not look again at a target it passed over in the same
+# scan, left that run waiting for the whole other run: `make demo` took 85 s instead of 47 s)
+W=$TMP/wbin
+mkdir -p "$W"
+printf '#!/bin/sh\ncase "$1" in *tank2d_rigid*) sleep 4 ;; esac\nexec "%s/bin/mpsfem-pre" "$@"\n' "$PWD" >"$W/mpsfem-pre"
+printf '#!/bin/sh\necho "start $(date +%%s.%%N)" >>"%s"\n"%s/bin/mpsfem-solver" "$@"; rc=$?\necho "end $(date +%%s.%%N)" >>"%s"\nexit $rc\n' \
+    "$TMP/j.times" "$PWD" "$TMP/j.times" >"$W/mpsfem-solver"
+printf '#!/bin/sh\nexec "%s/bin/mpsfem-post" "$@"\n' "$PWD" >"$W/mpsfem-post"
+chmod +x "$W"/*
+STUDY=j make --no-print-directory -j2 study STUDY_ROOT="$TMP/j" BIN="$W" >"$TMP/j.log" 2>&1 &&
+    [ "$(awk '{ printf "%s ", $1 }' "$TMP/j.times")" = "start start end end " ] &&
+    ok "make -j2 study: the two runs start together after every model is built" ||
+    ko "make -j2 study: the two runs start together after every model is built" "$(cat "$TMP/j.times" 2>&1; tail -3 "$TMP/j.log")"
+
 # a case that stops on a numerical failure (a light wall with the wall particles' own pressures:
 # the coupling goes unstable) is kept as it stopped: post-processed, shown as stopped in the
 # report with the solver's reason, and not run again by the next call (it would stop there again)
