@@ -48,3 +48,11 @@ checkpoint_steps = 0
 [mps]
 re_number = 2.1
 re_laplacian = 3.1
+# The surge is a film at P = 0 where it meets a wall (the end wall; with the block, the roof the
+# splash reaches).  At the paper's collision distance (0.5 l0) such a particle meets a wall
+# particle only after crossing the wall's inner surface, and the wall limit puts it back: the
+# full run needed 1 correction (5 with the block).  With wall collisions from 0.9 l0 for every
+# fluid particle, as in the 3-D large-step scheme, it needs none (docs/results.md, "The dam
+# break's wall collisions").
+collision_distance_wall = 0.9
+collision_wall_all = yes

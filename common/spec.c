@@ -146,7 +146,9 @@ static const spec_keydef KEYS[] = {
   "estimator radius for pressure and wave probes; 0: mps.re_number times the spacing"},
  {"probe", "structure", SPEC_STR, "-", 0, 0, "", NULL, 0, "displacement probes: label of the structure"},
 
- {"time", "end", SPEC_REAL, "s", 0, 1e6, NULL, NULL, SPEC_RUNTIME, "simulated end time"},
+ {"time", "end", SPEC_REAL, "s", 0, 1e6, NULL, NULL, SPEC_RUNTIME,
+  "simulated end time: the run ends at the first step boundary at or after it (no step is shortened to meet it, so "
+  "the steps do not depend on it: a finished run continued to a later end equals one run to that end)"},
  {"time", "dt", SPEC_REAL, "s", 1e-9, 1, "1e-4", NULL, SPEC_RUNTIME, "fixed time step (initial step when adaptive)"},
  {"time", "adaptive", SPEC_BOOL, "-", 0, 1, "no", NULL, SPEC_RUNTIME,
   "CFL-adaptive time step within [dt_min, dt_max]"},

@@ -163,12 +163,13 @@ static mf_status write_summary(const char *rundir, const char *status, const run
 
 /* Next time step: fixed, or CFL-adaptive on the largest speed and pressure acceleration
  * (time.cfl_accel; gravity alone when 0).
- * The steps before t_end are evened out (two halves when less than two steps remain), so
- * the last one is never a sliver: the PPE's density term scales as 1/dt^2, and a step of
- * 1e-12 s would give the end state an arbitrary pressure kick.  *cfl gets the adaptive
+ * No step is shortened to meet t_end: the run ends at the first step boundary at or after it,
+ * so the steps, and the trajectory, do not depend on time.end (a run continued from its end to
+ * a later one equals one run to that end; a last step shortened to land on t_end would also be
+ * a sliver, and the PPE's density term scales as 1/dt^2).  *cfl gets the adaptive
  * limit before it is raised to time.dt_min (INFINITY for a fixed step): below dt_min the
  * step is clamped, a safety net the caller counts and refuses (time.dt_min_clamps). */
-static double next_dt(const mf_case *c, const mps_step_stats *last, double t, double *cfl)
+static double next_dt(const mf_case *c, const mps_step_stats *last, double *cfl)
 {
     double dt = c->dt;
     *cfl = INFINITY;
@@ -187,11 +188,6 @@ static double next_dt(const mf_case *c, const mps_step_stats *last, double t, do
         *cfl = dt;
         dt = fmax(dt, c->dt_min);
     }
-    double rem = c->t_end - t;
-    if (rem <= dt * (1 + 1e-6)) /* within rounding of one whole step */
-        dt = rem;
-    else if (c->adaptive && rem < 2 * dt)
-        dt = 0.5 * rem;
     return dt;
 }
 
@@ -403,7 +399,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
                         x->rep->ckpt);
             break;
         }
-        double cfl, dt = next_dt(c, &last, t, &cfl);
+        double cfl, dt = next_dt(c, &last, &cfl);
         if (cfl < c->dt_min) { /* clamped: counted, warned, refused beyond time.dt_min_clamps */
             if (rs.dt_clamped >= c->dt_min_clamps) {
                 st = MF_ERR(e, MF_ENUM,
@@ -438,7 +434,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
             break;
         }
         step++;
-        t = t + dt >= c->t_end - eps ? c->t_end : c->adaptive ? t + dt : step * c->dt;
+        t = c->adaptive ? t + dt : step * c->dt;
         rs.steps = step;
         rs.dt_min = fmin(rs.dt_min, dt);
         rs.dt_max = fmax(rs.dt_max, dt);
@@ -707,7 +703,7 @@ static mf_status run_structures(const run_opts *o, const mf_model *m, const mf_c
         for (int k = 0; !st && k < ns; k++)
             st = plate_step(pl[k], NULL, pn[k], e);
         step++;
-        t = step * c->dt >= c->t_end - eps ? c->t_end : step * c->dt;
+        t = step * c->dt;
         rs.steps = step;
         double wt = now();
         if (!o->quiet && wt - last_print > (tty ? 0.5 : 10)) {

@@ -69,6 +69,11 @@ $PY $C contained "$TMP/d" 0 0.3192 0 0.001 0 || ko "dam-break containment check"
 $BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/d0" --threads 1 --quiet --set time.end=0.002 --set time.adaptive=no \
     --set time.snapshot_interval=0.001 2>"$TMP/err" || ko "dam-break release run" "$(cat "$TMP/err")"
 $PY $C release "$TMP/d0" 0.002 0.03 0.05 || ko "dam-break release check" "fluid_check.py exit $?"
+# the whole case as shipped, 0.3 s on two threads (the README's laptop run): the surge reaches
+# the end wall as a film at 0.22 s, which needed a wall-limit correction before the case's wall
+# collisions (docs/results.md, "The dam break's wall collisions")
+$BIN/mpsfem-solver "$TMP/d.h5" -o "$TMP/dfull" --threads 2 --quiet 2>"$TMP/err" || ko "dam-break full run" "$(cat "$TMP/err")"
+$PY $C contained "$TMP/dfull" 0 0.3192 0 0.001 0 || ko "dam-break full run: containment check" "fluid_check.py exit $?"
 
 # The period is asserted on the deep tank (slosh2d_deep: h = 0.3556 m, released at rest from the
 # first mode's cosine surface, A = 46 mm = 3.9 l0, a k = 0.16, 30 layers), over its first two

@@ -37,7 +37,8 @@ $BIN/mpsfem-pre cases/hydrostatic3d.spec -o "$TMP/h3.h5" -q
 DB="--set time.end=0.05 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=20"
 run "$TMP/db_ref" "$TMP/db.h5" $DB && clean "dam break" "$TMP/db_ref"
 grep -q '^dt_min_s = 0.0005$' "$TMP/db_ref/summary.txt" && ko "dam break: dt adapts" "dt never changed" || ok "dam break: dt adapts"
-# the last steps are evened out: no sliver of a step at t_end (the density term scales as 1/dt^2)
+# no step is shortened to meet t_end (the run ends at the first step boundary at or after it), so
+# no step falls below dt_min, the last one included
 awk -F' = ' '$1 == "dt_min_s" { exit !($2 >= 1e-6) }' "$TMP/db_ref/summary.txt" && ok "dam break: no step below dt_min, the last one included" ||
     ko "dam break: no step below dt_min, the last one included" "$(grep dt_min_s "$TMP/db_ref/summary.txt")"
 run "$TMP/db_r" "$TMP/db.h5" $DB --set time.end=0.025 && cp "$TMP/db_r/summary.txt" "$TMP/db_r.first" &&
@@ -69,13 +70,13 @@ bad = []
 for run in sys.argv[1:]:
     t = h5py.File(run + "/probes.h5", "r")["time"][:]
     steps = [int(l.split("=")[1]) for l in open(run + "/summary.txt") if l.startswith("steps =")][0]
-    if not (len(t) == steps + 1 and t[0] == 0 and numpy.all(numpy.diff(t) > 0) and abs(t[-1] - 0.05) < 1e-9):
+    if not (len(t) == steps + 1 and t[0] == 0 and numpy.all(numpy.diff(t) > 0) and t[-1] >= 0.05 - 1e-9 and t[-2] < 0.05 - 1e-9):
         bad.append("%s: %d samples for %d steps" % (run, len(t), steps))
 print("; ".join(bad))
 sys.exit(1 if bad else 0)
 EOF
-[ $? -eq 0 ] && ok "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end, resumed runs too" ||
-    ko "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to t_end, resumed runs too" "see above"
+[ $? -eq 0 ] && ok "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to the first step at or after t_end, resumed runs too" ||
+    ko "time.output_interval = 0: one probe sample per step (steps + 1 with t = 0), increasing to the first step at or after t_end, resumed runs too" "see above"
 
 T2="--set time.end=0.03 --set time.snapshot_interval=0.01 --set time.checkpoint_steps=50"
 run "$TMP/t2_ref" "$TMP/t2.h5" $T2 && clean "rolling tank" "$TMP/t2_ref"
@@ -106,6 +107,15 @@ t0=$(date +%s%N)
 run "$TMP/k_ref" "$TMP/db4.h5" $K && clean "SIGKILL/SIGTERM reference" "$TMP/k_ref"
 tref=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
 echo "# the signal trials' reference run takes $tref s"
+# a finished run continued to a later end: its adaptive steps do not land on the first end (no
+# step is shortened to meet it; the run stops at the first step boundary at or after it), so the
+# continued run equals one run to the later end (it did not while the last steps were evened out)
+run "$TMP/ext" "$TMP/db4.h5" $K --set time.end=0.05 && te=$(awk -F' = ' '$1 == "t_end_s" { print $2 }' "$TMP/ext/summary.txt")
+if awk -v t="$te" 'BEGIN { exit !(t > 0.05 + 1e-9) }' && resume "$TMP/ext" --set time.end=0.1; then
+    same "dam break, ended at t = $te s (time.end = 0.05) and continued to 0.1 s = one run to 0.1 s" "$TMP/k_ref" "$TMP/ext"
+else
+    ko "dam break, ended past time.end = 0.05 s and continued to 0.1 s" "first run's t_end_s = $te (a step landing on 0.05 s tests nothing)"
+fi
 # signal SIG FRACTION OUT ERR cmd...: run cmd in the background, send SIG after FRACTION x tref
 # seconds if it is still alive; rc = its exit status; retried with half the delay while the
 # run ended (exit 0) before the signal
