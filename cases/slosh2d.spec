@@ -47,3 +47,9 @@ checkpoint_steps = 0
 re_number = 2.1
 re_laplacian = 3.1
 gradient = sum             # paper eq. 4 (issue 3: the min form is not energy-stable)
+# Late in the run (from t = 4.26 s) single particles of the bottom layer sink into the floor:
+# at the paper's collision distance the wall limit put fluid back 1,287 times.  With wall
+# collisions from 0.9 l0 for every fluid particle (as in the dam break cases and the 3-D
+# large-step scheme) none (docs/results.md, "The dam break's wall collisions").
+collision_distance_wall = 0.9
+collision_wall_all = yes
