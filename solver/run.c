@@ -476,7 +476,7 @@ static mf_status run_fluid(const run_opts *o, const mf_model *m, const mf_case *
         double w = now();
         if (!o->quiet && (w - last_print > (tty ? 0.5 : 10) || t >= c->t_end - eps)) {
             double rate = (step - step0) / (w - tstart_wall),
-                   eta = (c->t_end - t) / ((t - (x->from ? x->from->st.t : 0)) / (w - tstart_wall));
+                   eta = fmax(c->t_end - t, 0) / ((t - (x->from ? x->from->st.t : 0)) / (w - tstart_wall));
             char es[32];
             fmt_eta(eta, es, sizeof es);
             fprintf(stderr, "%st = %.4f / %.4f s  step %ld  %.1f steps/s  dt %.3g s  PPE %d it  ETA %s%s", tty ? "\r" : "",
